@@ -1,0 +1,259 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @file bvCatmullRom.h
+ * @brief Catmull-Rom -> cubic Bezier control points, separably per grid axis (VTK-free core).
+ *
+ * Bethel 1993, eq. 1: the tangent at node i is D_i = beta/2 (P_{i+1} - P_{i-1}); eq. 2: the segment
+ * i -> i+1 has Bezier points P_i, P_i + D_i/3, P_{i+1} - D_{i+1}/3, P_{i+1}. Applying this 1-D
+ * operator along i, then j, then k gives the paper's face (d2f/dudv) and interior (d3f/dudvdw)
+ * points (with the sign of its cross term corrected) and a control lattice shared between cells.
+ *
+ * Everything here works on a window of four nodes P_{s-1}, P_s, P_{s+1}, P_{s+2} around the
+ * segment s -> s+1, with flags telling whether P_{s-1} and P_{s+2} exist (inside the grid and not
+ * blanked). The tangent at a node depends only on that node's neighbours, so the two segments that
+ * share a node compute the same tangent: C1 across cells. Where a neighbour is missing the
+ * tangent is one-sided: second order (-3P_s + 4P_{s+1} - P_{s+2})/2 when two nodes exist on the
+ * other side, first order otherwise; both reproduce affine functions exactly, so boundary cells do.
+ */
+#ifndef bvCatmullRom_h
+#define bvCatmullRom_h
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace bv
+{
+
+/// Documented range of the tension beta; 1 is plain Catmull-Rom, 0 gives zero tangents.
+constexpr double MinimumTension = 0.0;
+constexpr double MaximumTension = 2.0;
+
+/**
+ * Weights W such that Bezier point m of the segment is sum_k W[m][k] * P_{s-1+k}.
+ * hasLeft: P_{s-1} exists; hasRight: P_{s+2} exists. P_s and P_{s+1} always exist.
+ */
+inline std::array<std::array<double, 4>, 4> SegmentWeights(double beta, bool hasLeft, bool hasRight)
+{
+  // Tangent at P_s (coefficients over the window P_{s-1} .. P_{s+2}).
+  std::array<double, 4> d0{ 0, 0, 0, 0 };
+  if (hasLeft)
+  {
+    d0 = { -0.5 * beta, 0.0, 0.5 * beta, 0.0 }; // eq. 1
+  }
+  else if (hasRight)
+  {
+    d0 = { 0.0, -1.5 * beta, 2.0 * beta, -0.5 * beta }; // second-order one-sided
+  }
+  else
+  {
+    d0 = { 0.0, -beta, beta, 0.0 }; // the only chord
+  }
+  // Tangent at P_{s+1}.
+  std::array<double, 4> d1{ 0, 0, 0, 0 };
+  if (hasRight)
+  {
+    d1 = { 0.0, -0.5 * beta, 0.0, 0.5 * beta };
+  }
+  else if (hasLeft)
+  {
+    d1 = { 0.5 * beta, -2.0 * beta, 1.5 * beta, 0.0 };
+  }
+  else
+  {
+    d1 = { 0.0, -beta, beta, 0.0 };
+  }
+  std::array<std::array<double, 4>, 4> w{};
+  w[0] = { 0, 1, 0, 0 };
+  w[3] = { 0, 0, 1, 0 };
+  for (int k = 0; k < 4; ++k)
+  {
+    w[1][k] = w[0][k] + d0[k] / 3.0; // eq. 2
+    w[2][k] = w[3][k] - d1[k] / 3.0;
+  }
+  return w;
+}
+
+/**
+ * Shape-preserving (Fritsch-Carlson style) tangent limit: the tangent is zeroed at a local
+ * extremum and bounded by 3x the adjacent chords, so the Bezier inner points stay between the
+ * segment's end values and, by the convex hull, the curve stays inside the neighbour range.
+ */
+inline double LimitTangent(double d, const double* chords, int nChords)
+{
+  for (int c = 0; c < nChords; ++c)
+  {
+    if (d * chords[c] <= 0.0)
+    {
+      return 0.0;
+    }
+  }
+  double bound = 3.0 * std::fabs(chords[0]);
+  for (int c = 1; c < nChords; ++c)
+  {
+    bound = std::min(bound, 3.0 * std::fabs(chords[c]));
+  }
+  return std::copysign(std::min(std::fabs(d), bound), d);
+}
+
+/**
+ * The 1-D operator on one channel: four window values -> four Bezier values of segment s.
+ * With limit, each tangent is passed through LimitTangent (the data limiter; not for geometry).
+ */
+inline void SegmentBezier(
+  const double v[4], bool hasLeft, bool hasRight, double beta, bool limit, double out[4])
+{
+  const auto w = SegmentWeights(beta, hasLeft, hasRight);
+  double d0 = 0.0, d1 = 0.0;
+  for (int k = 0; k < 4; ++k)
+  {
+    d0 += 3.0 * (w[1][k] - w[0][k]) * v[k];
+    d1 += 3.0 * (w[3][k] - w[2][k]) * v[k];
+  }
+  if (limit)
+  {
+    const double chordL = v[1] - v[0], chordM = v[2] - v[1], chordR = v[3] - v[2];
+    // Chords adjacent to P_s: (s-1,s) if it exists, and (s,s+1).
+    double c0[2] = { chordM, chordL };
+    d0 = LimitTangent(d0, c0, hasLeft ? 2 : 1);
+    double c1[2] = { chordM, chordR };
+    d1 = LimitTangent(d1, c1, hasRight ? 2 : 1);
+  }
+  out[0] = v[1];
+  out[1] = v[1] + d0 / 3.0;
+  out[2] = v[2] - d1 / 3.0;
+  out[3] = v[2];
+}
+
+/**
+ * Separable construction of one cell's 4x4x4 control tensor from its 4x4x4 node window.
+ *
+ * window[(a + 4b + 16c) * nc + ch] holds node (s_i-1+a, s_j-1+b, s_k-1+c), channel ch;
+ * valid[a + 4b + 16c] says whether that node exists (inside the grid, not blanked). Nodes 1 and
+ * 2 of each axis (the cell's corners) must be valid. A node's tangent along an axis uses a
+ * neighbour only where the neighbour's whole support is valid (for intermediate passes: every
+ * grid node that lattice point was built from), which depends on the lattice point alone, so
+ * every cell that shares a control point computes it identically.
+ *
+ * out[(a + 4b + 16c) * nc + ch] receives control point (a,b,c) (u = i fastest).
+ * limitChannel (may be null) flags per channel whether the monotone limiter applies.
+ */
+inline void CellControlPoints(const double* window, const uint8_t* valid, int nc, double beta,
+  const uint8_t* limitChannel, double* out)
+{
+  // support[axis][a][n]: validity of "node" n along the next axis for lattice index a of a
+  // previous axis. Lattice index 0 sits on node 1, 3 on node 2, 1 and 2 need both.
+  auto nodeValid = [valid](int a, int b, int c) { return valid[a + 4 * b + 16 * c] != 0; };
+  auto supportI = [&](int A, int b, int c) {
+    if (A == 0)
+      return nodeValid(1, b, c);
+    if (A == 3)
+      return nodeValid(2, b, c);
+    return nodeValid(1, b, c) && nodeValid(2, b, c);
+  };
+  auto supportIJ = [&](int A, int B, int c) {
+    if (B == 0)
+      return supportI(A, 1, c);
+    if (B == 3)
+      return supportI(A, 2, c);
+    return supportI(A, 1, c) && supportI(A, 2, c);
+  };
+
+  std::vector<double> p1(64 * static_cast<size_t>(nc)), p2(64 * static_cast<size_t>(nc));
+  double v[4], r[4];
+  for (int ch = 0; ch < nc; ++ch)
+  {
+    const bool lim = limitChannel && limitChannel[ch];
+    // Pass 1 along i: rows (b, c) of the window.
+    for (int c = 0; c < 4; ++c)
+    {
+      for (int b = 0; b < 4; ++b)
+      {
+        for (int a = 0; a < 4; ++a)
+          v[a] = window[(a + 4 * b + 16 * c) * nc + ch];
+        SegmentBezier(v, nodeValid(0, b, c), nodeValid(3, b, c), beta, lim, r);
+        for (int a = 0; a < 4; ++a)
+          p1[(a + 4 * b + 16 * c) * nc + ch] = r[a];
+      }
+    }
+    // Pass 2 along j.
+    for (int c = 0; c < 4; ++c)
+    {
+      for (int A = 0; A < 4; ++A)
+      {
+        for (int b = 0; b < 4; ++b)
+          v[b] = p1[(A + 4 * b + 16 * c) * nc + ch];
+        SegmentBezier(v, supportI(A, 0, c), supportI(A, 3, c), beta, lim, r);
+        for (int b = 0; b < 4; ++b)
+          p2[(A + 4 * b + 16 * c) * nc + ch] = r[b];
+      }
+    }
+    // Pass 3 along k.
+    for (int B = 0; B < 4; ++B)
+    {
+      for (int A = 0; A < 4; ++A)
+      {
+        for (int c = 0; c < 4; ++c)
+          v[c] = p2[(A + 4 * B + 16 * c) * nc + ch];
+        SegmentBezier(v, supportIJ(A, B, 0), supportIJ(A, B, 3), beta, lim, r);
+        for (int c = 0; c < 4; ++c)
+          out[(A + 4 * B + 16 * c) * nc + ch] = r[c];
+      }
+    }
+  }
+}
+
+/**
+ * Gathers the node window of cell (ci, cj, ck) of a dims[0] x dims[1] x dims[2] grid through
+ * nodeValue(i, j, k, ch) and nodeOk(i, j, k), then builds its control tensor. Nothing outside
+ * the grid is read. Returns false when a corner of the cell is not valid.
+ */
+template <typename ValueFn, typename ValidFn>
+bool GridCellControlPoints(const int dims[3], int ci, int cj, int ck, int nc, double beta,
+  const uint8_t* limitChannel, ValueFn&& nodeValue, ValidFn&& nodeOk, double* out,
+  std::vector<double>& scratch)
+{
+  scratch.assign(64 * static_cast<size_t>(nc), 0.0);
+  uint8_t valid[64];
+  for (int c = 0; c < 4; ++c)
+  {
+    const int k = ck - 1 + c;
+    for (int b = 0; b < 4; ++b)
+    {
+      const int j = cj - 1 + b;
+      for (int a = 0; a < 4; ++a)
+      {
+        const int i = ci - 1 + a;
+        const int w = a + 4 * b + 16 * c;
+        const bool inside =
+          i >= 0 && j >= 0 && k >= 0 && i < dims[0] && j < dims[1] && k < dims[2];
+        valid[w] = inside && nodeOk(i, j, k);
+        if (valid[w])
+        {
+          for (int ch = 0; ch < nc; ++ch)
+            scratch[w * nc + ch] = nodeValue(i, j, k, ch);
+        }
+      }
+    }
+  }
+  for (int c = 1; c <= 2; ++c)
+    for (int b = 1; b <= 2; ++b)
+      for (int a = 1; a <= 2; ++a)
+        if (!valid[a + 4 * b + 16 * c])
+          return false;
+  CellControlPoints(scratch.data(), valid, nc, beta, limitChannel, out);
+  return true;
+}
+
+/// Number of lattice points along an axis of n grid nodes for degree 3: 3(n-1)+1.
+inline int LatticeSize(int n)
+{
+  return 3 * (n - 1) + 1;
+}
+
+} // namespace bv
+
+#endif

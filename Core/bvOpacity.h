@@ -1,0 +1,115 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @file bvOpacity.h
+ * @brief Opacity corrections (Bethel 1993 section 2.3-2.4, and VTK's unit-distance convention)
+ * and front-to-back compositing of premultiplied RGBA (VTK-free core).
+ */
+#ifndef bvOpacity_h
+#define bvOpacity_h
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace bv
+{
+
+/// Opacity at which a pixel counts as saturated (early ray termination).
+constexpr float EarlyTerminationOpacity = 0.99f;
+
+/// eq. 7: phi(alpha) = -ln(1 - alpha).
+inline double Phi(double alpha)
+{
+  return -std::log1p(-std::min(alpha, 1.0));
+}
+
+/// eq. 8: opacity of one of n uniform layers so that n of them composite to alpha.
+inline double LayerOpacity(double alpha, double n)
+{
+  if (alpha >= 1.0)
+    return 1.0;
+  if (alpha <= 0.0)
+    return 0.0;
+  return -std::expm1(-Phi(alpha) / n);
+}
+
+/// eq. 6 iterated n times: the opacity of n layers of alpha composited front to back.
+inline double CompositeLayers(double alpha, int n)
+{
+  double o = 0.0;
+  for (int i = 0; i < n; ++i)
+    o = (1.0 - o) * alpha + o;
+  return o;
+}
+
+/// Section 2.4: the volume's "thickness" N = gamma * ln(m), m the smallest cell count of i, j, k.
+/// Never below a small positive floor, so a one-cell-thick volume stays finite.
+inline double NonLinearThickness(double gamma, int m)
+{
+  return std::max(gamma * std::log(static_cast<double>(std::max(m, 1))), 1e-3);
+}
+
+/// VTK's convention: opacity alpha per unit distance u becomes 1 - (1 - alpha)^(ds/u) over ds.
+inline double PhysicalOpacity(double alpha, double ds, double unitDistance)
+{
+  if (alpha >= 1.0)
+    return ds > 0.0 ? 1.0 : 0.0;
+  if (alpha <= 0.0 || ds <= 0.0)
+    return 0.0;
+  return -std::expm1(std::log1p(-alpha) * (ds / unitDistance));
+}
+
+/**
+ * Precomputed eq. 8: table[n - 1][i] = LayerOpacity(i / (size - 1), n * thickness) for layer
+ * counts 1..maxLayers. thickness = 1 gives the paper's per-voxel correction; thickness = N from
+ * NonLinearThickness adds its non-linear transfer function on top.
+ */
+class LayerOpacityTable
+{
+public:
+  void Build(int size, int maxLayers, double thickness)
+  {
+    this->Size = std::max(size, 2);
+    this->MaxLayers = std::max(maxLayers, 1);
+    this->Table.resize(static_cast<size_t>(this->Size) * this->MaxLayers);
+    for (int n = 1; n <= this->MaxLayers; ++n)
+      for (int i = 0; i < this->Size; ++i)
+        this->Table[static_cast<size_t>(n - 1) * this->Size + i] = static_cast<float>(
+          LayerOpacity(static_cast<double>(i) / (this->Size - 1), n * thickness));
+  }
+  /// Nearest-entry lookup; layer counts beyond the table clamp to its last row.
+  float Lookup(double alpha, int layers) const
+  {
+    const int n = std::min(std::max(layers, 1), this->MaxLayers);
+    const double a = std::min(std::max(alpha, 0.0), 1.0);
+    const int i = static_cast<int>(a * (this->Size - 1) + 0.5);
+    return this->Table[static_cast<size_t>(n - 1) * this->Size + i];
+  }
+  int GetSize() const { return this->Size; }
+  int GetMaxLayers() const { return this->MaxLayers; }
+
+private:
+  int Size = 0, MaxLayers = 0;
+  std::vector<float> Table;
+};
+
+/// Premultiplied RGBA accumulator of one pixel, composited front to back.
+struct Pixel
+{
+  float R = 0.f, G = 0.f, B = 0.f, A = 0.f;
+  bool Saturated() const { return this->A >= EarlyTerminationOpacity; }
+};
+
+/// Front to back "under" operator for a sample of straight colour (r, g, b) and opacity alpha.
+inline void CompositeUnder(Pixel& p, float r, float g, float b, float alpha)
+{
+  const float t = (1.f - p.A) * alpha;
+  p.R += t * r;
+  p.G += t * g;
+  p.B += t * b;
+  p.A += t;
+}
+
+} // namespace bv
+
+#endif

@@ -1,0 +1,187 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vtkBezierVolumeGridNodes.h"
+
+#include "vtkCellData.h"
+#include "vtkDataArray.h"
+#include "vtkDataSetAttributes.h"
+#include "vtkObject.h"
+#include "vtkPointData.h"
+#include "vtkPoints.h"
+#include "vtkSetGet.h"
+#include "vtkStructuredGrid.h"
+#include "vtkUnsignedCharArray.h"
+
+#include "bvCatmullRom.h"
+
+#include <cmath>
+
+//------------------------------------------------------------------------------
+vtkIdType vtkBezierVolumeGridNodes::GetNumberOfCells() const
+{
+  return static_cast<vtkIdType>(this->Dimensions[0] - 1) * (this->Dimensions[1] - 1) *
+    (this->Dimensions[2] - 1);
+}
+
+//------------------------------------------------------------------------------
+bool vtkBezierVolumeGridNodes::Initialize(
+  vtkStructuredGrid* grid, const std::vector<vtkDataArray*>& arrays, vtkObject* reporter)
+{
+  this->SkippedCells = this->InvertedCells = 0;
+  grid->GetDimensions(this->Dimensions);
+  const vtkIdType nPoints = grid->GetNumberOfPoints();
+  if (nPoints == 0 || !grid->GetPoints())
+  {
+    vtkErrorWithObjectMacro(reporter, "The structured grid is empty: no points, no cells.");
+    return false;
+  }
+  const int* d = this->Dimensions;
+  if (d[0] < 2 || d[1] < 2 || d[2] < 2)
+  {
+    vtkErrorWithObjectMacro(reporter,
+      "The structured grid has dimensions (" << d[0] << ", " << d[1] << ", " << d[2]
+                                             << "): hexahedral cells need at least 2 points along "
+                                                "each of i, j and k (a 1-D or 2-D grid has no volume).");
+    return false;
+  }
+  if (static_cast<vtkIdType>(d[0]) * d[1] * d[2] != nPoints)
+  {
+    vtkErrorWithObjectMacro(reporter, "The structured grid's dimensions do not match its "
+                                      << nPoints << " points.");
+    return false;
+  }
+
+  int nc = 3;
+  for (vtkDataArray* a : arrays)
+  {
+    nc += a->GetNumberOfComponents();
+  }
+  this->NumberOfChannels = nc;
+  this->Values.resize(static_cast<size_t>(nPoints) * nc);
+  this->NodeValid.assign(static_cast<size_t>(nPoints), 1);
+  vtkDataArray* coords = grid->GetPoints()->GetData();
+  vtkUnsignedCharArray* pointGhosts = grid->GetPointData()->GetGhostArray();
+  for (vtkIdType p = 0; p < nPoints; ++p)
+  {
+    double* v = &this->Values[static_cast<size_t>(p) * nc];
+    coords->GetTuple(p, v);
+    int ch = 3;
+    for (vtkDataArray* a : arrays)
+    {
+      for (int c = 0; c < a->GetNumberOfComponents(); ++c)
+      {
+        v[ch++] = a->GetComponent(p, c);
+      }
+    }
+    bool ok = true;
+    for (int c = 0; c < nc; ++c)
+    {
+      ok = ok && std::isfinite(v[c]);
+    }
+    if (pointGhosts && (pointGhosts->GetValue(p) & vtkDataSetAttributes::HIDDENPOINT))
+    {
+      ok = false;
+    }
+    this->NodeValid[static_cast<size_t>(p)] = ok ? 1 : 0;
+  }
+
+  // Cells: emitted where all corners are valid and the cell is neither a ghost nor hidden.
+  const vtkIdType nCells = this->GetNumberOfCells();
+  this->CellEmitted.assign(static_cast<size_t>(nCells), 0);
+  vtkUnsignedCharArray* cellGhosts = grid->GetCellData()->GetGhostArray();
+  std::vector<double> det(static_cast<size_t>(nCells), 0.0);
+  std::vector<double> scale(static_cast<size_t>(nCells), 0.0);
+  vtkIdType positive = 0, negative = 0;
+  for (int ck = 0; ck < d[2] - 1; ++ck)
+    for (int cj = 0; cj < d[1] - 1; ++cj)
+      for (int ci = 0; ci < d[0] - 1; ++ci)
+      {
+        const vtkIdType cell = this->GetInputCellId(ci, cj, ck);
+        if (cellGhosts &&
+          (cellGhosts->GetValue(cell) &
+            (vtkDataSetAttributes::DUPLICATECELL | vtkDataSetAttributes::HIDDENCELL)))
+        {
+          continue;
+        }
+        bool ok = true;
+        for (int c = 0; c < 2; ++c)
+          for (int b = 0; b < 2; ++b)
+            for (int a = 0; a < 2; ++a)
+              ok = ok && this->IsNodeValid(ci + a, cj + b, ck + c);
+        if (!ok)
+        {
+          ++this->SkippedCells;
+          continue;
+        }
+        this->CellEmitted[static_cast<size_t>(cell)] = 1;
+        // Trilinear Jacobian at the cell centre (averaged edge vectors along i, j, k) gives the
+        // cell's orientation; the corner Jacobians (the three edges leaving each corner) must
+        // agree with it, else the cell is folded.
+        auto det3 = [](const double e[3][3]) {
+          return e[0][0] * (e[1][1] * e[2][2] - e[1][2] * e[2][1]) -
+            e[0][1] * (e[1][0] * e[2][2] - e[1][2] * e[2][0]) +
+            e[0][2] * (e[1][0] * e[2][1] - e[1][1] * e[2][0]);
+        };
+        double e[3][3] = { { 0, 0, 0 }, { 0, 0, 0 }, { 0, 0, 0 } };
+        for (int c = 0; c < 2; ++c)
+          for (int b = 0; b < 2; ++b)
+            for (int a = 0; a < 2; ++a)
+            {
+              const double* p = this->GetNode(ci + a, cj + b, ck + c);
+              const double s[3] = { a ? 0.25 : -0.25, b ? 0.25 : -0.25, c ? 0.25 : -0.25 };
+              for (int x = 0; x < 3; ++x)
+                for (int axis = 0; axis < 3; ++axis)
+                  e[axis][x] += s[axis] * p[x];
+            }
+        double dj = det3(e);
+        double len = 1.0;
+        for (auto& axis : e)
+          len *= std::sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
+        for (int corner = 0; corner < 8; ++corner)
+        {
+          const int abc[3] = { corner & 1, (corner >> 1) & 1, (corner >> 2) & 1 };
+          const double* p0 = this->GetNode(ci + abc[0], cj + abc[1], ck + abc[2]);
+          double ec[3][3];
+          for (int axis = 0; axis < 3; ++axis)
+          {
+            int n[3] = { abc[0], abc[1], abc[2] };
+            n[axis] = 1 - n[axis];
+            const double* p1 = this->GetNode(ci + n[0], cj + n[1], ck + n[2]);
+            const double sign = abc[axis] ? -1.0 : 1.0;
+            for (int x = 0; x < 3; ++x)
+              ec[axis][x] = sign * (p1[x] - p0[x]);
+          }
+          const double dc = det3(ec);
+          if (dc * dj <= 0.0)
+          {
+            dj = 0.0; // folded: counts as inverted whatever the orientation
+          }
+        }
+        det[static_cast<size_t>(cell)] = dj;
+        scale[static_cast<size_t>(cell)] = len;
+        positive += dj > 0 ? 1 : 0;
+        negative += dj < 0 ? 1 : 0;
+      }
+  const double orientation = positive >= negative ? 1.0 : -1.0;
+  for (vtkIdType cell = 0; cell < nCells; ++cell)
+  {
+    if (this->CellEmitted[static_cast<size_t>(cell)] &&
+      !(orientation * det[static_cast<size_t>(cell)] > 1e-12 * scale[static_cast<size_t>(cell)]))
+    {
+      ++this->InvertedCells;
+    }
+  }
+  return true;
+}
+
+//------------------------------------------------------------------------------
+bool vtkBezierVolumeGridNodes::CellControlPoints(int ci, int cj, int ck, double beta,
+  const uint8_t* limitChannel, double* out, std::vector<double>& scratch) const
+{
+  const int nc = this->NumberOfChannels;
+  auto value = [this, nc](int i, int j, int k, int ch) {
+    return this->Values[static_cast<size_t>(this->NodeId(i, j, k)) * nc + ch];
+  };
+  auto valid = [this](int i, int j, int k) { return this->IsNodeValid(i, j, k); };
+  return bv::GridCellControlPoints(
+    this->Dimensions, ci, cj, ck, nc, beta, limitChannel, value, valid, out, scratch);
+}

@@ -1,0 +1,9 @@
+paraview_add_plugin(BezierVolume
+  VERSION "${PROJECT_VERSION}"
+  MODULES BezierVolume::Filters
+  MODULE_FILES
+    "${PROJECT_SOURCE_DIR}/Filters/vtk.module"
+
+  MODULE_ARGS ${_bezier_volume_test_args}
+  SERVER_MANAGER_XML BezierVolume.xml
+  XML_DOCUMENTATION OFF)

@@ -1,0 +1,1 @@
+# Cross-module tests (pvpython, pvbatch, MPI, GUI)
