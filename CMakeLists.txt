@@ -49,7 +49,12 @@ if (BEZIERVOLUME_BUILD_PLUGIN)
     set(BEZIERVOLUME_WRAP_PYTHON OFF)
   endif ()
 else ()
-  # ParaView's bundled VTK, found through ParaView's own config folder.
+  # ParaView's bundled VTK (found through ParaView's own config folder) links Python: use the
+  # system interpreter it was built with, not a pyenv one on PATH.
+  if (NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif ()
+  find_package(Python3 REQUIRED COMPONENTS Interpreter Development)
   find_package(ParaView QUIET COMPONENTS VTKExtensionsCore)
   if (ParaView_FOUND AND NOT VTK_DIR)
     set(VTK_DIR "${ParaView_DIR}/vtk")
@@ -71,9 +76,9 @@ if (BUILD_TESTING)
   file(MAKE_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/Testing/Temporary")
 endif ()
 
+# BezierVolume::Rendering (the volume mapper) joins these when it lands (issue 4).
 set(_bezier_volume_module_files
-  "${CMAKE_CURRENT_SOURCE_DIR}/Filters/vtk.module"
-  "${CMAKE_CURRENT_SOURCE_DIR}/Rendering/vtk.module")
+  "${CMAKE_CURRENT_SOURCE_DIR}/Filters/vtk.module")
 
 if (BEZIERVOLUME_BUILD_PLUGIN)
   paraview_plugin_scan(
@@ -92,7 +97,7 @@ if (BEZIERVOLUME_BUILD_PLUGIN)
 else ()
   vtk_module_scan(
     MODULE_FILES ${_bezier_volume_module_files}
-    REQUEST_MODULES BezierVolume::Filters BezierVolume::Rendering
+    REQUEST_MODULES BezierVolume::Filters
     PROVIDES_MODULES _bezier_volume_modules
     ENABLE_TESTS DEFAULT)
   vtk_module_build(

@@ -93,7 +93,8 @@ inline glm::dvec3 EvaluatePosition(
   const double* ctrl, int nc, const glm::dvec3& uvw, glm::dmat3* jacobian = nullptr)
 {
   std::vector<double> o(nc), du(nc), dv(nc), dw(nc);
-  EvaluateSolidDerivatives(ctrl, nc, uvw.x, uvw.y, uvw.z, o.data(), du.data(), dv.data(), dw.data());
+  EvaluateSolidDerivatives(
+    ctrl, nc, uvw.x, uvw.y, uvw.z, o.data(), du.data(), dv.data(), dw.data());
   if (jacobian)
   {
     (*jacobian)[0] = glm::dvec3(du[0], du[1], du[2]);

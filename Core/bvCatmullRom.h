@@ -147,14 +147,16 @@ inline void CellControlPoints(const double* window, const uint8_t* valid, int nc
   // support[axis][a][n]: validity of "node" n along the next axis for lattice index a of a
   // previous axis. Lattice index 0 sits on node 1, 3 on node 2, 1 and 2 need both.
   auto nodeValid = [valid](int a, int b, int c) { return valid[a + 4 * b + 16 * c] != 0; };
-  auto supportI = [&](int A, int b, int c) {
+  auto supportI = [&](int A, int b, int c)
+  {
     if (A == 0)
       return nodeValid(1, b, c);
     if (A == 3)
       return nodeValid(2, b, c);
     return nodeValid(1, b, c) && nodeValid(2, b, c);
   };
-  auto supportIJ = [&](int A, int B, int c) {
+  auto supportIJ = [&](int A, int B, int c)
+  {
     if (B == 0)
       return supportI(A, 1, c);
     if (B == 3)
@@ -228,8 +230,7 @@ bool GridCellControlPoints(const int dims[3], int ci, int cj, int ck, int nc, do
       {
         const int i = ci - 1 + a;
         const int w = a + 4 * b + 16 * c;
-        const bool inside =
-          i >= 0 && j >= 0 && k >= 0 && i < dims[0] && j < dims[1] && k < dims[2];
+        const bool inside = i >= 0 && j >= 0 && k >= 0 && i < dims[0] && j < dims[1] && k < dims[2];
         valid[w] = inside && nodeOk(i, j, k);
         if (valid[w])
         {

@@ -38,15 +38,16 @@ bool vtkBezierVolumeGridNodes::Initialize(
   if (d[0] < 2 || d[1] < 2 || d[2] < 2)
   {
     vtkErrorWithObjectMacro(reporter,
-      "The structured grid has dimensions (" << d[0] << ", " << d[1] << ", " << d[2]
-                                             << "): hexahedral cells need at least 2 points along "
-                                                "each of i, j and k (a 1-D or 2-D grid has no volume).");
+      "The structured grid has dimensions ("
+        << d[0] << ", " << d[1] << ", " << d[2]
+        << "): hexahedral cells need at least 2 points along "
+           "each of i, j and k (a 1-D or 2-D grid has no volume).");
     return false;
   }
   if (static_cast<vtkIdType>(d[0]) * d[1] * d[2] != nPoints)
   {
-    vtkErrorWithObjectMacro(reporter, "The structured grid's dimensions do not match its "
-                                      << nPoints << " points.");
+    vtkErrorWithObjectMacro(
+      reporter, "The structured grid's dimensions do not match its " << nPoints << " points.");
     return false;
   }
 
@@ -116,7 +117,8 @@ bool vtkBezierVolumeGridNodes::Initialize(
         // Trilinear Jacobian at the cell centre (averaged edge vectors along i, j, k) gives the
         // cell's orientation; the corner Jacobians (the three edges leaving each corner) must
         // agree with it, else the cell is folded.
-        auto det3 = [](const double e[3][3]) {
+        auto det3 = [](const double e[3][3])
+        {
           return e[0][0] * (e[1][1] * e[2][2] - e[1][2] * e[2][1]) -
             e[0][1] * (e[1][0] * e[2][2] - e[1][2] * e[2][0]) +
             e[0][2] * (e[1][0] * e[2][1] - e[1][1] * e[2][0]);
@@ -178,9 +180,8 @@ bool vtkBezierVolumeGridNodes::CellControlPoints(int ci, int cj, int ck, double 
   const uint8_t* limitChannel, double* out, std::vector<double>& scratch) const
 {
   const int nc = this->NumberOfChannels;
-  auto value = [this, nc](int i, int j, int k, int ch) {
-    return this->Values[static_cast<size_t>(this->NodeId(i, j, k)) * nc + ch];
-  };
+  auto value = [this, nc](int i, int j, int k, int ch)
+  { return this->Values[static_cast<size_t>(this->NodeId(i, j, k)) * nc + ch]; };
   auto valid = [this](int i, int j, int k) { return this->IsNodeValid(i, j, k); };
   return bv::GridCellControlPoints(
     this->Dimensions, ci, cj, ck, nc, beta, limitChannel, value, valid, out, scratch);

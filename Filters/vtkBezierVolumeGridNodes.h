@@ -51,7 +51,10 @@ public:
   {
     return &this->Values[static_cast<size_t>(this->NodeId(i, j, k)) * this->NumberOfChannels];
   }
-  bool IsNodeValid(int i, int j, int k) const { return this->NodeValid[this->NodeId(i, j, k)] != 0; }
+  bool IsNodeValid(int i, int j, int k) const
+  {
+    return this->NodeValid[this->NodeId(i, j, k)] != 0;
+  }
   bool IsCellEmitted(int ci, int cj, int ck) const
   {
     return this->CellEmitted[static_cast<size_t>(this->GetInputCellId(ci, cj, ck))] != 0;
@@ -75,7 +78,8 @@ private:
   vtkIdType NodeId(int i, int j, int k) const
   {
     return i +
-      static_cast<vtkIdType>(this->Dimensions[0]) * (j + static_cast<vtkIdType>(this->Dimensions[1]) * k);
+      static_cast<vtkIdType>(this->Dimensions[0]) *
+      (j + static_cast<vtkIdType>(this->Dimensions[1]) * k);
   }
 
   int Dimensions[3] = { 0, 0, 0 };

@@ -86,8 +86,8 @@ int vtkBezierVolumeSource::RequestData(
   outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), ext);
   output->SetExtent(ext);
 
-  const vtkIdType n = static_cast<vtkIdType>(ext[1] - ext[0] + 1) * (ext[3] - ext[2] + 1) *
-    (ext[5] - ext[4] + 1);
+  const vtkIdType n =
+    static_cast<vtkIdType>(ext[1] - ext[0] + 1) * (ext[3] - ext[2] + 1) * (ext[5] - ext[4] + 1);
   vtkNew<vtkPoints> points;
   points->SetDataTypeToDouble();
   points->SetNumberOfPoints(n);
@@ -140,7 +140,8 @@ int vtkBezierVolumeSource::RequestData(
   output->GetPointData()->AddArray(velocity);
 
   // A piece requested with ghost levels: mark the layers beyond the piece's own extent.
-  const int ghosts = outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_GHOST_LEVELS());
+  const int ghosts =
+    outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_GHOST_LEVELS());
   const int pieces = outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES());
   if (ghosts > 0 && pieces > 1)
   {

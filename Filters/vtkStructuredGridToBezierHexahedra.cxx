@@ -39,8 +39,7 @@ vtkStructuredGridToBezierHexahedra::vtkStructuredGridToBezierHexahedra()
   , NumberOfSkippedCells(0)
   , NumberOfInvertedCells(0)
 {
-  // Arrays the selection has not seen yet are converted.
-  this->PointDataArraySelection->SetUnknownArraySetting(1);
+  this->PointDataArraySelection->SetUnknownArraySetting(0);
   this->PointDataArraySelection->AddObserver(
     vtkCommand::ModifiedEvent, this, &vtkStructuredGridToBezierHexahedra::Modified);
 }
@@ -150,8 +149,9 @@ int vtkStructuredGridToBezierHexahedra::RequestData(
     {
       continue;
     }
-    this->PointDataArraySelection->AddArray(name, this->PointDataArraySelection->GetUnknownArraySetting() != 0);
-    if (this->PointDataArraySelection->ArrayIsEnabled(name))
+    // An empty selection converts every array; once arrays are named, only the enabled ones.
+    vtkDataArraySelection* selection = this->PointDataArraySelection;
+    if (selection->GetNumberOfArrays() == 0 || selection->ArrayIsEnabled(name))
     {
       arrays.push_back(array);
     }
@@ -193,8 +193,8 @@ int vtkStructuredGridToBezierHexahedra::RequestData(
         for (int a = 0; a <= order; ++a)
         {
           const int local = a + (order + 1) * (b + (order + 1) * c);
-          vtkOrder[local] = degree == 3 ? vtkHigherOrderHexahedron::PointIndexFromIJK(a, b, c, ord)
-                                        : -1;
+          vtkOrder[local] =
+            degree == 3 ? vtkHigherOrderHexahedron::PointIndexFromIJK(a, b, c, ord) : -1;
         }
     if (degree == 1)
     {
@@ -231,56 +231,61 @@ int vtkStructuredGridToBezierHexahedra::RequestData(
   const int slabsPerPhase[2] = { (cellDims[2] + 1) / 2, cellDims[2] / 2 };
   const int totalSlabs = cellDims[2];
   int slabsDone = 0;
-  vtkBezierVolumeThreads::Run(0, [&]() {
-    for (int phase = 0; phase < 2 && !aborted; ++phase)
+  vtkBezierVolumeThreads::Run(0,
+    [&]()
     {
-      const int group = 8; // slabs between progress reports
-      for (int first = 0; first < slabsPerPhase[phase] && !aborted; first += group)
+      for (int phase = 0; phase < 2 && !aborted; ++phase)
       {
-        const int last = std::min(first + group, slabsPerPhase[phase]);
-        vtkSMPTools::For(first, last, [&](vtkIdType begin, vtkIdType end) {
-          std::vector<double> ctrl(64 * static_cast<size_t>(nc)), scratch;
-          for (vtkIdType s = begin; s < end; ++s)
-          {
-            const int ck = 2 * static_cast<int>(s) + phase;
-            for (int cj = 0; cj < cellDims[1]; ++cj)
-              for (int ci = 0; ci < cellDims[0]; ++ci)
+        const int group = 8; // slabs between progress reports
+        for (int first = 0; first < slabsPerPhase[phase] && !aborted; first += group)
+        {
+          const int last = std::min(first + group, slabsPerPhase[phase]);
+          vtkSMPTools::For(first, last,
+            [&](vtkIdType begin, vtkIdType end)
+            {
+              std::vector<double> ctrl(64 * static_cast<size_t>(nc)), scratch;
+              for (vtkIdType s = begin; s < end; ++s)
               {
-                if (!nodes.IsCellEmitted(ci, cj, ck))
-                {
-                  continue;
-                }
-                if (degree == 3)
-                {
-                  nodes.CellControlPoints(ci, cj, ck, beta, limit.data(), ctrl.data(), scratch);
-                }
-                for (int c = 0; c <= order; ++c)
-                  for (int b = 0; b <= order; ++b)
-                    for (int a = 0; a <= order; ++a)
+                const int ck = 2 * static_cast<int>(s) + phase;
+                for (int cj = 0; cj < cellDims[1]; ++cj)
+                  for (int ci = 0; ci < cellDims[0]; ++ci)
+                  {
+                    if (!nodes.IsCellEmitted(ci, cj, ck))
                     {
-                      const vtkIdType L = (order * ci + a) +
-                        static_cast<vtkIdType>(lat[0]) *
-                          ((order * cj + b) + static_cast<vtkIdType>(lat[1]) * (order * ck + c));
-                      double* dst = &lattice[static_cast<size_t>(L) * nc];
-                      if (degree == 3)
-                      {
-                        std::copy_n(&ctrl[(a + 4 * b + 16 * c) * nc], nc, dst);
-                      }
-                      else
-                      {
-                        std::copy_n(nodes.GetNode(ci + a, cj + b, ck + c), nc, dst);
-                      }
-                      used[static_cast<size_t>(L)] = 1;
+                      continue;
                     }
+                    if (degree == 3)
+                    {
+                      nodes.CellControlPoints(ci, cj, ck, beta, limit.data(), ctrl.data(), scratch);
+                    }
+                    for (int c = 0; c <= order; ++c)
+                      for (int b = 0; b <= order; ++b)
+                        for (int a = 0; a <= order; ++a)
+                        {
+                          const vtkIdType L = (order * ci + a) +
+                            static_cast<vtkIdType>(lat[0]) *
+                              ((order * cj + b) +
+                                static_cast<vtkIdType>(lat[1]) * (order * ck + c));
+                          double* dst = &lattice[static_cast<size_t>(L) * nc];
+                          if (degree == 3)
+                          {
+                            std::copy_n(&ctrl[(a + 4 * b + 16 * c) * nc], nc, dst);
+                          }
+                          else
+                          {
+                            std::copy_n(nodes.GetNode(ci + a, cj + b, ck + c), nc, dst);
+                          }
+                          used[static_cast<size_t>(L)] = 1;
+                        }
+                  }
               }
-          }
-        });
-        slabsDone += last - first;
-        this->UpdateProgress(0.9 * slabsDone / std::max(totalSlabs, 1));
-        aborted = this->GetAbortExecute() != 0;
+            });
+          slabsDone += last - first;
+          this->UpdateProgress(0.9 * slabsDone / std::max(totalSlabs, 1));
+          aborted = this->GetAbortExecute() != 0;
+        }
       }
-    }
-  });
+    });
   if (aborted)
   {
     vtkWarningMacro("Aborted.");
@@ -322,29 +327,33 @@ int vtkStructuredGridToBezierHexahedra::RequestData(
     dOut.push_back(d ? d->GetPointer(0) : nullptr);
     fOut.push_back(f ? f->GetPointer(0) : nullptr);
   }
-  vtkBezierVolumeThreads::Run(0, [&]() {
-    vtkSMPTools::For(0, latticeSize, [&](vtkIdType begin, vtkIdType end) {
-      for (vtkIdType L = begin; L < end; ++L)
-      {
-        const vtkIdType id = newId[static_cast<size_t>(L)];
-        if (id < 0)
-          continue;
-        const double* v = &lattice[static_cast<size_t>(L) * nc];
-        std::copy_n(v, 3, pts + 3 * id);
-        int ch = 3;
-        for (size_t a = 0; a < width.size(); ++a)
+  vtkBezierVolumeThreads::Run(0,
+    [&]()
+    {
+      vtkSMPTools::For(0, latticeSize,
+        [&](vtkIdType begin, vtkIdType end)
         {
-          for (int c = 0; c < width[a]; ++c, ++ch)
+          for (vtkIdType L = begin; L < end; ++L)
           {
-            if (dOut[a])
-              dOut[a][id * width[a] + c] = v[ch];
-            else
-              fOut[a][id * width[a] + c] = static_cast<float>(v[ch]);
+            const vtkIdType id = newId[static_cast<size_t>(L)];
+            if (id < 0)
+              continue;
+            const double* v = &lattice[static_cast<size_t>(L) * nc];
+            std::copy_n(v, 3, pts + 3 * id);
+            int ch = 3;
+            for (size_t a = 0; a < width.size(); ++a)
+            {
+              for (int c = 0; c < width[a]; ++c, ++ch)
+              {
+                if (dOut[a])
+                  dOut[a][id * width[a] + c] = v[ch];
+                else
+                  fOut[a][id * width[a] + c] = static_cast<float>(v[ch]);
+              }
+            }
           }
-        }
-      }
+        });
     });
-  });
   lattice.clear();
   lattice.shrink_to_fit();
 

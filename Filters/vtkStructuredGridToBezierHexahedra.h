@@ -76,8 +76,9 @@ public:
   ///@}
 
   /**
-   * Which point-data arrays are converted (all, by default). Arrays that are not selected are
-   * not passed to the output.
+   * Which point-data arrays are converted. While the selection names no array (the default)
+   * every array is converted; once it names arrays, only the enabled ones are (as ParaView's
+   * array list sets it). Arrays that are not converted are not passed to the output.
    */
   vtkGetObjectMacro(PointDataArraySelection, vtkDataArraySelection);
 

@@ -1,7 +1,7 @@
 <ServerManagerConfiguration>
   <ProxyGroup name="sources">
     <SourceProxy name="BezierVolumeSource" class="vtkBezierVolumeSource"
-                 label="Bezier Volume Test Grid">
+                 label="Bezier Volume Source">
       <Documentation
         long_help="Small synthetic curvilinear grids: the paper's three-quarter torus and a warped grid."
         short_help="Synthetic curvilinear test grids.">

@@ -31,7 +31,8 @@ void TestJacobian()
       a[axis] -= h;
       b[axis] += h;
       const glm::dvec3 fd =
-        (bv::EvaluatePosition(ctrl.data(), 4, b) - bv::EvaluatePosition(ctrl.data(), 4, a)) / (2 * h);
+        (bv::EvaluatePosition(ctrl.data(), 4, b) - bv::EvaluatePosition(ctrl.data(), 4, a)) /
+        (2 * h);
       for (int r = 0; r < 3; ++r)
         BV_CHECK_NEAR(jac[axis][r], fd[r], 1e-7, "Jacobian column");
     }

@@ -42,7 +42,8 @@ void TestAffineInPosition()
 {
   const int dims[3] = { 5, 4, 3 };
   const double c[4] = { 0.7, -1.9, 2.3, 0.4 };
-  NodeFn f = [&](int i, int j, int k, int ch) {
+  NodeFn f = [&](int i, int j, int k, int ch)
+  {
     if (ch < 3)
       return Warped(i, j, k, ch);
     return c[0] * Warped(i, j, k, 0) + c[1] * Warped(i, j, k, 1) + c[2] * Warped(i, j, k, 2) + c[3];
@@ -64,7 +65,8 @@ void TestAffineInPosition()
           }
         }
   // Affine grid in the index with beta = 1: the map itself is affine, boundary cells too.
-  NodeFn g = [](int i, int j, int k, int ch) {
+  NodeFn g = [](int i, int j, int k, int ch)
+  {
     const double a[3][4] = { { 1, 0.2, -0.3, 5 }, { 0.1, 2, 0.4, -1 }, { -0.2, 0.3, 0.9, 2 } };
     return a[ch][0] * i + a[ch][1] * j + a[ch][2] * k + a[ch][3];
   };
@@ -76,8 +78,10 @@ void TestAffineInPosition()
     double o[3];
     bv::EvaluateSolid(ctrl.data(), 3, u, v, w, o);
     for (int ch = 0; ch < 3; ++ch)
-      BV_CHECK_NEAR(o[ch], g(0, 0, 0, ch) + (g(1, 0, 0, ch) - g(0, 0, 0, ch)) * (ci + u) +
-          (g(0, 1, 0, ch) - g(0, 0, 0, ch)) * v + (g(0, 0, 1, ch) - g(0, 0, 0, ch)) * (dims[2] - 2 + w),
+      BV_CHECK_NEAR(o[ch],
+        g(0, 0, 0, ch) + (g(1, 0, 0, ch) - g(0, 0, 0, ch)) * (ci + u) +
+          (g(0, 1, 0, ch) - g(0, 0, 0, ch)) * v +
+          (g(0, 0, 1, ch) - g(0, 0, 0, ch)) * (dims[2] - 2 + w),
         1e-12, "affine map");
   }
 }
@@ -86,9 +90,10 @@ void TestAffineInPosition()
 void TestQuadraticInterior()
 {
   const int dims[3] = { 6, 6, 6 };
-  auto q = [](double i, double j, double k) {
-    return 0.5 * i * i - 1.5 * j * j + 0.25 * k * k + i * j - 2 * j * k + 0.75 * i * k + 3 * i -
-      j + 2 + 0.1 * i * i * j * j * k * k;
+  auto q = [](double i, double j, double k)
+  {
+    return 0.5 * i * i - 1.5 * j * j + 0.25 * k * k + i * j - 2 * j * k + 0.75 * i * k + 3 * i - j +
+      2 + 0.1 * i * i * j * j * k * k;
   };
   NodeFn f = [&](int i, int j, int k, int) { return q(i, j, k); };
   for (int ck = 1; ck < dims[2] - 2; ++ck)
@@ -124,16 +129,17 @@ void TestC1AcrossFaces()
   std::vector<double> rnd(dims[0] * dims[1] * dims[2] * 4);
   for (auto& r : rnd)
     r = bvtest::Uniform(-1, 1);
-  NodeFn f = [&](int i, int j, int k, int ch) {
-    return (ch < 3 ? Warped(i, j, k, ch) : 0.0) + rnd[((i + dims[0] * (j + dims[1] * k)) * 4) + ch] *
-      (ch < 3 ? 0.2 : 1.0);
+  NodeFn f = [&](int i, int j, int k, int ch)
+  {
+    return (ch < 3 ? Warped(i, j, k, ch) : 0.0) +
+      rnd[((i + dims[0] * (j + dims[1] * k)) * 4) + ch] * (ch < 3 ? 0.2 : 1.0);
   };
   for (double beta : { 1.0, 0.6 })
     for (int axis = 0; axis < 3; ++axis)
       for (int t = 0; t < 30; ++t)
       {
-        int c0[3] = { static_cast<int>(bvtest::Uniform(0, 4)), static_cast<int>(bvtest::Uniform(0, 4)),
-          static_cast<int>(bvtest::Uniform(0, 4)) };
+        int c0[3] = { static_cast<int>(bvtest::Uniform(0, 4)),
+          static_cast<int>(bvtest::Uniform(0, 4)), static_cast<int>(bvtest::Uniform(0, 4)) };
         c0[axis] = std::min(c0[axis], dims[axis] - 3);
         int c1[3] = { c0[0], c0[1], c0[2] };
         c1[axis] += 1;
@@ -206,9 +212,8 @@ void TestSharingAndBlanking()
   const int dims[3] = { 6, 5, 4 };
   NodeFn f = [](int i, int j, int k, int ch) { return Warped(i, j, k, ch); };
   auto ok = [](int i, int j, int k) { return !(i == 4 && j == 2 && k == 1); };
-  NodeFn poisoned = [&](int i, int j, int k, int ch) {
-    return ok(i, j, k) ? f(i, j, k, ch) : std::nan("");
-  };
+  NodeFn poisoned = [&](int i, int j, int k, int ch)
+  { return ok(i, j, k) ? f(i, j, k, ch) : std::nan(""); };
   for (int ck = 0; ck < dims[2] - 1; ++ck)
     for (int cj = 0; cj < dims[1] - 1; ++cj)
       for (int ci = 0; ci + 1 < dims[0] - 1; ++ci)

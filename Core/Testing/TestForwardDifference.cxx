@@ -22,7 +22,8 @@ void Check(int nu, int nv, int nw, int nc)
   bv::ForwardDifferencer fd;
   fd.Setup(ctrl.data(), nc, nu, nv, nw);
   // Per-axis Bernstein weights, so the direct evaluation of all points stays affordable.
-  auto basis = [](int n) {
+  auto basis = [](int n)
+  {
     std::vector<double> b(4 * (n + 1));
     double d[4];
     for (int i = 0; i <= n; ++i)

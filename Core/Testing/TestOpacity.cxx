@@ -12,8 +12,8 @@ int main()
       const double layer = bv::LayerOpacity(alpha, n);
       BV_CHECK_NEAR(bv::CompositeLayers(layer, n), alpha, 1e-6, "eq. 8 round trip");
       // eq. 5 with eq. 7: compositing alpha n times gives 1 - exp(-phi(alpha) n).
-      BV_CHECK_NEAR(bv::CompositeLayers(alpha, n), 1 - std::exp(-bv::Phi(alpha) * n), 1e-9,
-        "eq. 5");
+      BV_CHECK_NEAR(
+        bv::CompositeLayers(alpha, n), 1 - std::exp(-bv::Phi(alpha) * n), 1e-9, "eq. 5");
     }
   // The table matches the formula within its quantisation, for thickness 1 and N.
   bv::LayerOpacityTable table;

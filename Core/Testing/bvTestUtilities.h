@@ -48,7 +48,7 @@ inline double Uniform(double lo, double hi)
   } while (0)
 
 #define BV_CHECK_NEAR(a, b, tol, what)                                                             \
-  BV_CHECK(bvtest::Near((a), (b), (tol)), "%s: %.17g vs %.17g (tol %.3g)", what, (double)(a),     \
+  BV_CHECK(bvtest::Near((a), (b), (tol)), "%s: %.17g vs %.17g (tol %.3g)", what, (double)(a),      \
     (double)(b), (double)(tol))
 
 #define BV_TEST_RESULT()                                                                           \

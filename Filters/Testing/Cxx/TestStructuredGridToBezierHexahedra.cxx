@@ -17,8 +17,8 @@
 #include "vtkMultiBlockPLOT3DReader.h"
 #include "vtkNew.h"
 #include "vtkPointData.h"
-#include "vtkPolyData.h"
 #include "vtkPoints.h"
+#include "vtkPolyData.h"
 #include "vtkProbeFilter.h"
 #include "vtkStructuredGrid.h"
 #include "vtkStructuredGridToBezierHexahedra.h"
@@ -30,8 +30,8 @@
 #include "bvBernstein.h"
 
 #include <cmath>
-#include <limits>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <random>
 #include <set>
@@ -101,8 +101,8 @@ void Evaluate(vtkUnstructuredGrid* ug, vtkIdType cellId, const double pc[3], dou
 }
 
 // Physical gradient of a scalar array in a cell at pcoords (VTK's Derivatives).
-void Gradient(vtkUnstructuredGrid* ug, vtkIdType cellId, const double pc[3], const char* array,
-  double g[3])
+void Gradient(
+  vtkUnstructuredGrid* ug, vtkIdType cellId, const double pc[3], const char* array, double g[3])
 {
   vtkNew<vtkGenericCell> cell;
   ug->GetCell(cellId, cell);
@@ -203,7 +203,8 @@ bool Invert(vtkUnstructuredGrid* ug, vtkIdType cellId, const double x[3], double
   vtkNew<vtkGenericCell> cell;
   ug->GetCell(cellId, cell);
   std::vector<double> w(cell->GetNumberOfPoints());
-  auto map = [&](const double p[3], double y[3]) {
+  auto map = [&](const double p[3], double y[3])
+  {
     int subId = 0;
     cell->EvaluateLocation(subId, const_cast<double*>(p), y, w.data());
   };
@@ -333,7 +334,8 @@ int TestBluntFin(bool& skipped)
   for (int k = 0; k < 3; ++k)
   {
     const double extent = bi[2 * k + 1] - bi[2 * k];
-    CHECK(bo[2 * k] <= bi[2 * k] + 1e-9 && bo[2 * k] >= bi[2 * k] - 0.05 * extent, "bounds min " << k);
+    CHECK(
+      bo[2 * k] <= bi[2 * k] + 1e-9 && bo[2 * k] >= bi[2 * k] - 0.05 * extent, "bounds min " << k);
     CHECK(bo[2 * k + 1] >= bi[2 * k + 1] - 1e-9 && bo[2 * k + 1] <= bi[2 * k + 1] + 0.05 * extent,
       "bounds max " << k);
   }
@@ -361,7 +363,9 @@ void TestGhostPieces()
   filter->Update();
   std::map<std::tuple<double, double, double>, double> whole;
   vtkUnstructuredGrid* all = filter->GetOutput();
-  auto collect = [](vtkUnstructuredGrid* ug, std::map<std::tuple<double, double, double>, double>& m) {
+  auto collect = [](
+                   vtkUnstructuredGrid* ug, std::map<std::tuple<double, double, double>, double>& m)
+  {
     vtkDataArray* s = ug->GetPointData()->GetArray("Scalars");
     for (vtkIdType p = 0; p < ug->GetNumberOfPoints(); ++p)
     {
@@ -439,7 +443,8 @@ void TestBadInput()
   grid->GetPoint(nanNode, keep);
   filter->SetInputData(bad);
   filter->Update();
-  CHECK(filter->GetNumberOfSkippedCells() == 9, "NaN/Inf: skipped " << filter->GetNumberOfSkippedCells());
+  CHECK(filter->GetNumberOfSkippedCells() == 9,
+    "NaN/Inf: skipped " << filter->GetNumberOfSkippedCells());
   CHECK(filter->GetOutput()->GetNumberOfCells() == before - 9, "NaN/Inf: remaining cells");
   CHECK(obs->GetWarning() && obs->GetWarningMessage().find("NaN") != std::string::npos,
     "NaN warning: " << obs->GetWarningMessage());
@@ -509,7 +514,7 @@ int TestStructuredGridToBezierHexahedra(int, char*[])
   TestBluntFin(skipped);
   TestGhostPieces();
   TestBadInput();
-  std::cout << (Failures == 0 ? "all checks passed" : "checks failed: ") << (Failures ? std::to_string(Failures) : "")
-            << "\n";
+  std::cout << (Failures == 0 ? "all checks passed" : "checks failed: ")
+            << (Failures ? std::to_string(Failures) : "") << "\n";
   return Failures == 0 ? 0 : 1;
 }
