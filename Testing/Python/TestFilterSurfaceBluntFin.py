@@ -30,4 +30,10 @@ view.ResetCamera()
 pvs.SaveScreenshot(output, view, ImageResolution=[400, 400])
 info = cells.GetDataInformation()
 assert info.GetNumberOfCells() == 37479, info.GetNumberOfCells()
-sys.exit(0 if compare_images(output, baseline) else 1)
+ok = compare_images(output, baseline)
+# Release the view before the interpreter exits (an exit with a live view fails in GLX teardown).
+pvs.Delete(display)
+pvs.Delete(view)
+del display, view
+if not ok:
+    raise SystemExit(1)
