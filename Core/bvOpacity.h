@@ -80,8 +80,10 @@ public:
   /// Nearest-entry lookup; layer counts beyond the table clamp to its last row.
   float Lookup(double alpha, int layers) const
   {
+    if (this->Table.empty())
+      return 0.f;
     const int n = std::min(std::max(layers, 1), this->MaxLayers);
-    const double a = std::min(std::max(alpha, 0.0), 1.0);
+    const double a = alpha > 0.0 ? std::min(alpha, 1.0) : 0.0; // NaN -> 0
     const int i = static_cast<int>(a * (this->Size - 1) + 0.5);
     return this->Table[static_cast<size_t>(n - 1) * this->Size + i];
   }

@@ -68,6 +68,8 @@ view.ResetCamera()
 SaveScreenshot(args.output, view, ImageResolution=[args.size, args.size])
 t2 = time.perf_counter()
 info = cells.GetDataInformation()
+if info.GetNumberOfCells() == 0 or not os.path.exists(args.output):
+    raise SystemExit("BezierVolume: no cells converted or no image written")
 print("BezierVolume: %s, %d Bezier cells, %d control points" % (
     args.shape, info.GetNumberOfCells(), info.GetNumberOfPoints()))
 print("timing: convert %.3f s, render + save %.3f s, total %.3f s -> %s" % (

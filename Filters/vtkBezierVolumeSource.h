@@ -53,11 +53,11 @@ public:
 
   ///@{
   /**
-   * Displacement amplitude of the warped grid, as a fraction of the cube's edge, in [0, 0.16].
+   * Displacement amplitude of the warped grid, as a fraction of the cube's edge, in [0, 0.15].
    * Default 0.12. Near the maximum the cells are strongly sheared but still valid (positive
    * Jacobian) for any Dimensions; beyond it fine grids would fold. 0 gives a uniform grid.
    */
-  vtkSetClampMacro(WarpAmplitude, double, 0.0, 0.16);
+  vtkSetClampMacro(WarpAmplitude, double, 0.0, 0.15);
   vtkGetMacro(WarpAmplitude, double);
   ///@}
 

@@ -408,8 +408,9 @@ int vtkStructuredGridToBezierHexahedra::RequestData(
 
   vtkCellData* inCD = input->GetCellData();
   vtkCellData* outCD = output->GetCellData();
-  outCD->CopyAllocate(inCD, nCells);
+  // Ghost cells are not emitted, so the ghost array is not copied (must precede CopyAllocate).
   outCD->CopyFieldOff(vtkDataSetAttributes::GhostArrayName());
+  outCD->CopyAllocate(inCD, nCells);
   for (vtkIdType c = 0; c < nCells; ++c)
   {
     outCD->CopyData(inCD, sourceCell[static_cast<size_t>(c)], c);

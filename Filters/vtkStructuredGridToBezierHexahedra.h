@@ -5,7 +5,8 @@
  *
  * Each hexahedral cell of a vtkStructuredGrid becomes a cubic triparametric Bezier solid whose
  * 64 control points come from the grid by the Catmull-Rom formulation (Bethel 1993, section
- * 2.1, eqs. 1-2), applied separably along i, j and k, so shape and data are C1 across cells.
+ * 2.1, eqs. 1-2), applied separably along i, j and k, so shape and data are C1 across cells
+ * (C0 only next to blanked or non-finite nodes, and for data with the monotone limiter).
  *
  * - Output: a vtkUnstructuredGrid of VTK_BEZIER_HEXAHEDRON (Degree 3, the default) with the
  *   "HigherOrderDegrees" cell array (3, 3, 3) and points in VTK's order

@@ -26,7 +26,7 @@
       </IntVectorProperty>
       <DoubleVectorProperty name="WarpAmplitude" command="SetWarpAmplitude"
                             number_of_elements="1" default_values="0.12">
-        <DoubleRangeDomain name="range" min="0" max="0.16" />
+        <DoubleRangeDomain name="range" min="0" max="0.15" />
         <Documentation>Node displacement of the warped grid as a fraction of the cube's edge
         (0: uniform grid).</Documentation>
       </DoubleVectorProperty>

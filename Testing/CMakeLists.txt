@@ -29,8 +29,6 @@ if (BEZIERVOLUME_BUILD_PLUGIN AND BEZIERVOLUME_PVPYTHON)
   bezier_volume_test(BezierVolume-pvpython-MainJob
     ${BEZIERVOLUME_PVPYTHON} "${PROJECT_SOURCE_DIR}/Examples/render_builtin.py"
     --plugin "$<TARGET_FILE:BezierVolume>" --output "${_bv_temp}/main_job.png")
-  set_tests_properties(BezierVolume-pvpython-MainJob PROPERTIES
-    PASS_REGULAR_EXPRESSION "timing: convert")
 endif ()
 
 if (BEZIERVOLUME_WRAP_PYTHON AND BEZIERVOLUME_SYSTEM_PYTHON)

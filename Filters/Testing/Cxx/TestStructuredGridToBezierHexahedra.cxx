@@ -115,7 +115,7 @@ void Gradient(
 
 void TestCornersAndInterior()
 {
-  auto grid = WarpedGrid(6, 0.16);
+  auto grid = WarpedGrid(6, 0.15);
   vtkNew<vtkStructuredGridToBezierHexahedra> filter;
   filter->SetInputData(grid);
   filter->SetTension(0.8);
@@ -236,7 +236,7 @@ bool Invert(vtkUnstructuredGrid* ug, vtkIdType cellId, const double x[3], double
 
 void TestAffineAtPhysicalPoints()
 {
-  auto grid = WarpedGrid(7, 0.16);
+  auto grid = WarpedGrid(7, 0.15);
   vtkNew<vtkStructuredGridToBezierHexahedra> filter;
   filter->SetInputData(grid);
   filter->Update();
@@ -357,7 +357,7 @@ void TestGhostPieces()
   vtkNew<vtkBezierVolumeSource> source;
   source->SetShapeToWarpedGrid();
   source->SetDimensions(7, 6, 9);
-  source->SetWarpAmplitude(0.2);
+  source->SetWarpAmplitude(0.15);
   vtkNew<vtkStructuredGridToBezierHexahedra> filter;
   filter->SetInputConnection(source->GetOutputPort());
   filter->Update();
