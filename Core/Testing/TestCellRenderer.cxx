@@ -1,0 +1,253 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The window-free renderer core on exact properties and closed forms:
+// - the rasterizer covers each pixel centre of a shared-edge mesh exactly once (watertight);
+// - a homogeneous slab of physical thickness L, meshed with strongly non-uniform warped cells,
+//   composites in Physical mode to 1 - (1 - a)^(ds/u) at every covered pixel within 1%, ds the
+//   path length of the pixel's ray through the slab (parallel and perspective);
+// - opaque depth in the middle of the slab cuts the path there;
+// - a single cell in PerLayer mode composites to alpha_voxel, with the thickness N to
+//   1 - (1 - a)^(1/N); None composites its segments at the raw opacity.
+#include "bvCatmullRom.h"
+#include "bvCellRenderer.h"
+#include "bvRasterizer.h"
+#include "bvTestUtilities.h"
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <vector>
+
+namespace
+{
+const double L = 0.8, UnitDistance = 0.5, Alpha = 0.3;
+const int N = 5; // nodes per axis
+const double Fovy = 25.0, EyeZ = 3.0;
+
+// Node of the slab: x, y in [0, 1] warped in-plane, z in [0, L] with non-uniform layers whose
+// spacing varies across the slab; the top and bottom stay planar.
+double Node(int i, int j, int k, int ch)
+{
+  const double s = double(i) / (N - 1), t = double(j) / (N - 1), r = double(k) / (N - 1);
+  switch (ch)
+  {
+    case 0:
+      return s + 0.04 * std::sin(2 * M_PI * t);
+    case 1:
+      return t + 0.04 * std::sin(2 * M_PI * s);
+    case 2:
+      return L * (r + 0.12 * std::sin(M_PI * r) * std::sin(2 * M_PI * s + 1.0) * (1 + t));
+    default:
+      return 0.5; // homogeneous scalar
+  }
+}
+
+void SetupTopCamera(bv::Frame& frame, int size, bool parallel)
+{
+  const glm::dvec3 eye(0.5, 0.5, EyeZ), centre(0.5, 0.5, 0.0);
+  const glm::dmat4 view = glm::lookAt(eye, centre, glm::dvec3(0, 1, 0));
+  const glm::dmat4 proj = parallel ? glm::ortho(-0.6, 0.6, -0.6, 0.6, 0.5, 5.0)
+                                   : glm::perspective(glm::radians(Fovy), 1.0, 0.5, 5.0);
+  frame.Setup(size, size, view, proj);
+}
+
+// World (x, y) of pixel (px, py)'s ray at height z.
+glm::dvec2 RayAt(bool parallel, int size, int px, int py, double z)
+{
+  const double nx = 2.0 * (px + 0.5) / size - 1.0, ny = 2.0 * (py + 0.5) / size - 1.0;
+  const double half = parallel ? 0.6 : (EyeZ - z) * std::tan(glm::radians(Fovy) / 2);
+  return glm::dvec2(0.5 + nx * half, 0.5 + ny * half);
+}
+
+bv::TransferFunctionTable Constant(double alpha)
+{
+  bv::TransferFunctionTable tf;
+  tf.Build(2, 0.0, 1.0,
+    [alpha](double, float c[4])
+    {
+      c[0] = c[1] = c[2] = 1.f;
+      c[3] = float(alpha);
+    });
+  return tf;
+}
+
+void RenderSlab(bv::OpacityMode mode, bv::Frame& frame, bv::RenderStatistics& stats)
+{
+  const int dims[3] = { N, N, N };
+  bv::RenderSettings settings;
+  settings.Opacity = mode;
+  settings.UnitDistance = UnitDistance;
+  bv::CellRenderer renderer;
+  std::vector<double> ctrl(64 * 4), scratch;
+  auto ok = [](int, int, int) { return true; };
+  const bv::TransferFunctionTable tf = Constant(Alpha);
+  // Front to back: the eye is above (+z), so the top layer of cells first.
+  for (int ck = N - 2; ck >= 0; --ck)
+    for (int cj = 0; cj < N - 1; ++cj)
+      for (int ci = 0; ci < N - 1; ++ci)
+      {
+        bv::GridCellControlPoints(
+          dims, ci, cj, ck, 4, 1.0, nullptr, Node, ok, ctrl.data(), scratch);
+        BV_CHECK(renderer.RenderCell(ctrl.data(), tf, settings, frame, frame.Bounds(), stats),
+          "cell %d %d %d", ci, cj, ck);
+      }
+}
+
+void TestRasterizerWatertight()
+{
+  // A warped 7 x 5 vertex mesh with irrational offsets, and vertices exactly on pixel centres.
+  const int nu = 6, nv = 4;
+  std::vector<bv::RasterVertex> mesh((nu + 1) * (nv + 1));
+  for (int q = 0; q <= nv; ++q)
+    for (int p = 0; p <= nu; ++p)
+    {
+      bv::RasterVertex& v = mesh[q * (nu + 1) + p];
+      v.Valid = true;
+      const bool onCentre = (p + q) % 3 == 0;
+      const double x = onCentre ? 2.5 + 3 * p : 2.0 + 3.1 * p + 0.7 * std::sin(1.3 * q + p);
+      const double y = onCentre ? 1.5 + 4 * q : 1.0 + 4.05 * q + 0.9 * std::cos(0.7 * p * q);
+      bv::SetScreenPosition(v, x, y);
+    }
+  std::vector<int> count(32 * 32, 0);
+  bv::RasterizeMesh(mesh.data(), nu, nv, bv::PixelRect{ 0, 0, 32, 32 },
+    [&](int x, int y, float, float, float) { ++count[y * 32 + x]; });
+  int once = 0, twice = 0;
+  for (int c : count)
+  {
+    once += c == 1;
+    twice += c > 1;
+  }
+  BV_CHECK(twice == 0, "%d pixel centres owned by two triangles", twice);
+  BV_CHECK(once > 250, "only %d pixels covered", once);
+  // Interior pixels (well inside the mesh) are all covered: no cracks.
+  int holes = 0;
+  for (int y = 6; y < 16; ++y)
+    for (int x = 5; x < 18; ++x)
+      holes += count[y * 32 + x] == 0;
+  BV_CHECK(holes == 0, "%d interior pixels not covered", holes);
+}
+
+void TestPhysicalSlab(bool parallel, bool opaqueMiddle)
+{
+  const int size = 96;
+  bv::Frame frame;
+  SetupTopCamera(frame, size, parallel);
+  // Opaque geometry at height z = L / 2: view depth EyeZ - L / 2 along the axis.
+  const double cut = L / 2;
+  if (opaqueMiddle)
+    for (auto& d : frame.OpaqueDepth)
+      d = float(EyeZ - cut);
+  bv::RenderStatistics stats;
+  RenderSlab(bv::OpacityMode::Physical, frame, stats);
+  int covered = 0, bad = 0;
+  double worst = 0.0;
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < size; ++x)
+    {
+      // Pixels whose ray stays well inside the slab's footprint (the warped walls excluded).
+      const glm::dvec2 top = RayAt(parallel, size, x, y, L),
+                       bottom = RayAt(parallel, size, x, y, 0);
+      if (std::min({ top.x, top.y, bottom.x, bottom.y }) < 0.1 ||
+        std::max({ top.x, top.y, bottom.x, bottom.y }) > 0.9)
+        continue;
+      ++covered;
+      const size_t pix = size_t(y) * size + x;
+      const double thickness = opaqueMiddle ? L - cut : L;
+      const double ds = thickness * frame.RayFactor[pix];
+      const double expect = 1.0 - std::pow(1.0 - Alpha, ds / UnitDistance);
+      const double err = std::fabs(frame.Color[pix].A - expect) / expect;
+      worst = std::max(worst, err);
+      bad += err > 0.01 ? 1 : 0;
+    }
+  BV_CHECK(covered > 1000, "covered pixels %d", covered);
+  BV_CHECK(bad == 0, "%s%s: %d of %d pixels off 1 - (1 - a)^(ds/u) by more than 1%% (worst %.4f)",
+    parallel ? "parallel" : "perspective", opaqueMiddle ? " cut" : "", bad, covered, worst);
+  BV_CHECK(worst < 0.01, "worst relative error %.5f", worst);
+  std::printf("slab %s%s: %d pixels, worst relative error %.2e\n",
+    parallel ? "parallel" : "perspective", opaqueMiddle ? " cut" : "", covered, worst);
+  BV_CHECK(stats.Composited > 0 && stats.Cells + stats.Culled == (N - 1) * (N - 1) * (N - 1),
+    "statistics: composited %lld cells %lld", stats.Composited, stats.Cells);
+  if (opaqueMiddle)
+    BV_CHECK(stats.Hidden > 0, "no segment was hidden by the opaque depth");
+}
+
+// One cell seen along w (parallel): PerLayer composites to alpha_voxel (with thickness N to
+// 1 - (1 - a)^(1/N)); None at the raw table opacity per segment.
+void TestSingleCell()
+{
+  const int dims[3] = { 2, 2, 2 };
+  auto node = [](int i, int j, int k, int ch)
+  {
+    const double v[4] = { 0.2 + 0.6 * i + 0.05 * j, 0.2 + 0.6 * j, 0.6 * k + 0.1 * i, 0.5 };
+    return v[ch];
+  };
+  auto ok = [](int, int, int) { return true; };
+  std::vector<double> ctrl(64 * 4), scratch;
+  bv::GridCellControlPoints(dims, 0, 0, 0, 4, 1.0, nullptr, node, ok, ctrl.data(), scratch);
+  const bv::TransferFunctionTable tf = Constant(Alpha);
+  struct Case
+  {
+    bv::OpacityMode Mode;
+    double Thickness;
+    double Expect;
+  };
+  const Case cases[] = { { bv::OpacityMode::PerLayer, 1.0, Alpha },
+    { bv::OpacityMode::PerLayer, 2.5, 1.0 - std::pow(1.0 - Alpha, 1.0 / 2.5) } };
+  for (const Case& c : cases)
+  {
+    bv::Frame frame;
+    SetupTopCamera(frame, 64, true);
+    bv::RenderStatistics stats;
+    bv::RenderSettings settings;
+    settings.Opacity = c.Mode;
+    settings.Thickness = c.Thickness;
+    bv::CellRenderer renderer;
+    renderer.RenderCell(ctrl.data(), tf, settings, frame, frame.Bounds(), stats);
+    int covered = 0, exact = 0;
+    double hi = 0;
+    for (int y = 0; y < 64; ++y)
+      for (int x = 0; x < 64; ++x)
+      {
+        const glm::dvec2 r = RayAt(true, 64, x, y, 0.0);
+        const float a = frame.Color[y * 64 + x].A;
+        hi = std::max(hi, double(a));
+        // Pixels whose ray crosses the top and bottom faces (the sides lean by 0.1 in x).
+        if (r.x < 0.35 || r.x > 0.75 || r.y < 0.25 || r.y > 0.75)
+          continue;
+        ++covered;
+        exact += std::fabs(a - c.Expect) < 1e-4;
+      }
+    BV_CHECK(covered > 100 && exact == covered, "PerLayer N=%.1f: %d of %d pixels at %.4f",
+      c.Thickness, exact, covered, c.Expect);
+    BV_CHECK(hi <= c.Expect + 1e-4, "PerLayer: a pixel exceeds alpha_voxel: %.5f", hi);
+  }
+  // None: each segment at the raw opacity; a ray through n segments gets 1 - (1 - a)^n > a.
+  {
+    bv::Frame frame;
+    SetupTopCamera(frame, 64, true);
+    bv::RenderStatistics stats;
+    bv::RenderSettings settings;
+    settings.Opacity = bv::OpacityMode::None;
+    settings.SheetsPerDataRange = 0.0;
+    bv::CellRenderer renderer;
+    // A varying data value gives the cell several sheets.
+    std::vector<double> varying = ctrl;
+    for (int i = 0; i < 64; ++i)
+      varying[4 * i + 3] = (i / 16) / 3.0;
+    settings.SheetsPerDataRange = 4.0;
+    renderer.RenderCell(varying.data(), tf, settings, frame, frame.Bounds(), stats);
+    const float a = frame.Color[32 * 64 + 36].A;
+    BV_CHECK(std::fabs(a - (1.0 - std::pow(1.0 - Alpha, 4))) < 1e-4,
+      "None: 4 segments of raw %.2f give %.4f, expected %.4f", Alpha, a,
+      1.0 - std::pow(1.0 - Alpha, 4));
+  }
+}
+} // namespace
+
+int main()
+{
+  TestRasterizerWatertight();
+  for (bool parallel : { true, false })
+    for (bool cut : { false, true })
+      TestPhysicalSlab(parallel, cut);
+  TestSingleCell();
+  return BV_TEST_RESULT();
+}

@@ -1,0 +1,633 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @file bvCellRenderer.h
+ * @brief The window-free core of the volume renderer: one tricubic cell at a time, by 3-D
+ * forward differencing and watertight sheet scan conversion, composited front to back into a
+ * float RGBA image (VTK-free, C++17 + GLM).
+ *
+ * The caller sets up a Frame (camera matrices, viewport, the opaque depth already drawn), visits
+ * the cells in visibility order (front to back) and calls RenderCell for each. Per cell (Bethel
+ * 1993, section 3, with DESIGN.md's changes):
+ * - the control points are mapped to clip space once: projection is linear on homogeneous
+ *   coordinates, so the forward differences run directly on (x_c, y_c, w_c, depth, data) and a
+ *   sample costs one division to project, in parallel and perspective alike;
+ * - orient: the parametric axis most along the view ray becomes w (the sheet axis), sheets are
+ *   visited from the viewer away;
+ * - step counts per axis from the projected length of the control polygons (an upper bound on
+ *   the curves' screen length by the convex hull) times the step scale; the sheet count also
+ *   follows the data's variation across the sheets, so a cell seen along w keeps its depth
+ *   resolution;
+ * - each sheet is a mesh of micro-quads between its forward-difference vertices, scan-converted
+ *   with the pixel-centre rule (bvRasterizer.h): one hit per pixel per sheet, no seams; a
+ *   per-pixel stamp keeps a folded sheet from compositing a pixel twice (the paper's redundancy
+ *   test);
+ * - the cell's six faces are scan-converted too and give each pixel's entry and exit of the
+ *   ray; the ray's path through the cell is cut into segments at the sheets' hits, entry and
+ *   exit included, so the segments' lengths telescope to the path length through the volume;
+ * - each segment is composited with the transfer function at its mean data value and the
+ *   opacity of the mode: Physical 1 - (1 - a)^(ds/u), ds the physical length of the segment
+ *   along the view ray and u the unit distance (VTK's ScalarOpacityUnitDistance); PerLayer the
+ *   paper's eq. 8 1 - (1 - a)^(dw/N), dw the segment's share of the cell's parametric depth (so
+ *   a ray through all n sheets gets n layers of 1 - (1 - a)^(1/n)) and N the thickness of the
+ *   non-linear transfer function (1 without it); None the raw table opacity per segment;
+ * - segments behind the opaque depth are dropped, a segment that crosses it is cut there;
+ *   pixels of accumulated opacity >= EarlyTerminationOpacity take no more.
+ */
+#ifndef bvCellRenderer_h
+#define bvCellRenderer_h
+
+#include "bvBernstein.h"
+#include "bvForwardDifference.h"
+#include "bvOpacity.h"
+#include "bvRasterizer.h"
+
+#include <glm/glm.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+namespace bv
+{
+
+enum class OpacityMode
+{
+  Physical = 0,
+  PerLayer = 1,
+  None = 2
+};
+
+/**
+ * Colour and opacity sampled over a scalar range, looked up with linear interpolation; values
+ * outside the range clamp to its ends (as VTK's transfer functions do). Straight colour.
+ */
+class TransferFunctionTable
+{
+public:
+  /// rgba(s, out[4]) is sampled at n >= 2 points spanning [lo, hi].
+  template <typename Sampler>
+  void Build(int n, double lo, double hi, Sampler&& rgba)
+  {
+    n = std::max(n, 2);
+    if (!(hi > lo))
+      hi = lo + 1.0;
+    this->Lo = lo;
+    this->Hi = hi;
+    this->Scale = (n - 1) / (hi - lo);
+    this->Entries = n;
+    this->Table.resize(static_cast<size_t>(n) * 5);
+    for (int i = 0; i < n; ++i)
+    {
+      float c[4];
+      rgba(lo + (hi - lo) * i / (n - 1), c);
+      float* t = &this->Table[static_cast<size_t>(i) * 5];
+      for (int k = 0; k < 4; ++k)
+        t[k] = std::isfinite(c[k]) ? std::min(std::max(c[k], 0.f), 1.f) : 0.f;
+      // ln(1 - a), bounded so that a fully opaque entry stays finite.
+      t[4] = static_cast<float>(std::log1p(-std::min(static_cast<double>(t[3]), 1.0 - 1e-7)));
+    }
+  }
+  /// out = r, g, b, a, ln(1 - a) at s.
+  void Lookup(double s, float out[5]) const
+  {
+    double x = (s - this->Lo) * this->Scale;
+    if (!(x > 0.0))
+      x = 0.0; // also NaN
+    const double last = this->Entries - 1;
+    if (x >= last)
+      x = last;
+    const int i = std::min(static_cast<int>(x), this->Entries - 2);
+    const float f = static_cast<float>(x - i);
+    const float* a = &this->Table[static_cast<size_t>(i) * 5];
+    for (int k = 0; k < 5; ++k)
+      out[k] = a[k] + f * (a[k + 5] - a[k]);
+  }
+  double GetRangeMin() const { return this->Lo; }
+  double GetRangeMax() const { return this->Hi; }
+  int GetSize() const { return this->Entries; }
+  bool Empty() const { return this->Entries < 2; }
+
+private:
+  std::vector<float> Table;
+  double Lo = 0.0, Hi = 1.0, Scale = 1.0;
+  int Entries = 0;
+};
+
+struct RenderSettings
+{
+  OpacityMode Opacity = OpacityMode::Physical;
+  double UnitDistance = 1.0; ///< ScalarOpacityUnitDistance (Physical)
+  double StepScale = 1.0;    ///< steps per pixel of projected control polygon; > 0
+  double Thickness = 1.0;    ///< PerLayer: N of the non-linear transfer function, 1 = eq. 8
+  int MaxSteps = 256;        ///< per axis and cell
+  /// Sheets per cell at least this many times the data's relative variation across them.
+  double SheetsPerDataRange = 32.0;
+};
+
+/// Render statistics, accumulated over RenderCell calls.
+struct RenderStatistics
+{
+  long long Cells = 0;      ///< cells rendered (not culled)
+  long long Culled = 0;     ///< cells outside the rectangle, hidden or saturated
+  long long Invalid = 0;    ///< cells with non-finite control points
+  long long Samples = 0;    ///< forward-difference samples (sheet vertices) evaluated
+  long long Composited = 0; ///< segments composited
+  long long Redundant = 0;  ///< sheet hits of a pixel already hit by that sheet
+  long long Hidden = 0;     ///< segments behind opaque geometry or into saturated pixels
+  void Add(const RenderStatistics& o)
+  {
+    this->Cells += o.Cells;
+    this->Culled += o.Culled;
+    this->Invalid += o.Invalid;
+    this->Samples += o.Samples;
+    this->Composited += o.Composited;
+    this->Redundant += o.Redundant;
+    this->Hidden += o.Hidden;
+  }
+};
+
+/**
+ * The image and camera of one render: premultiplied float RGBA, the opaque depth already drawn
+ * and the depth of the first composited segment (view depth, +inf where none), per pixel.
+ * Pixel (x, y) is Color[y * Width + x], y up.
+ */
+struct Frame
+{
+  int Width = 0, Height = 0;
+  glm::dmat4 WorldToView{ 1.0 }, ViewToClip{ 1.0 };
+  bool Parallel = false;
+  double NearDepth = 0.0; ///< view depth of the near plane
+  std::vector<Pixel> Color;
+  std::vector<float> OpaqueDepth, FrontDepth;
+  std::vector<float> RayFactor; ///< physical length per unit of view depth along each pixel's ray
+
+  void Setup(int width, int height, const glm::dmat4& worldToView, const glm::dmat4& viewToClip)
+  {
+    this->Width = std::max(width, 0);
+    this->Height = std::max(height, 0);
+    this->WorldToView = worldToView;
+    this->ViewToClip = viewToClip;
+    // glm is column-major: the clip w row is (P[0][3], P[1][3], P[2][3], P[3][3]).
+    this->Parallel = viewToClip[0][3] == 0.0 && viewToClip[1][3] == 0.0 &&
+      viewToClip[2][3] == 0.0 && viewToClip[3][3] != 0.0;
+    const glm::dmat4 inv = glm::inverse(viewToClip);
+    auto unproject = [&inv](double x, double y, double z)
+    {
+      const glm::dvec4 p = inv * glm::dvec4(x, y, z, 1.0);
+      return glm::dvec3(p) / p.w;
+    };
+    this->NearDepth = -unproject(0.0, 0.0, -1.0).z;
+    const size_t n = static_cast<size_t>(this->Width) * this->Height;
+    this->Color.assign(n, Pixel{});
+    this->OpaqueDepth.assign(n, std::numeric_limits<float>::infinity());
+    this->FrontDepth.assign(n, std::numeric_limits<float>::infinity());
+    this->RayFactor.assign(n, 1.f);
+    for (int y = 0; y < this->Height; ++y)
+      for (int x = 0; x < this->Width; ++x)
+      {
+        const double nx = 2.0 * (x + 0.5) / this->Width - 1.0;
+        const double ny = 2.0 * (y + 0.5) / this->Height - 1.0;
+        const glm::dvec3 d = unproject(nx, ny, 1.0) - unproject(nx, ny, -1.0);
+        const double f = std::fabs(d.z) > 0.0 ? glm::length(d) / std::fabs(d.z) : 1.0;
+        this->RayFactor[static_cast<size_t>(y) * this->Width + x] = static_cast<float>(f);
+      }
+  }
+  /// Screen position in pixels of a clip-space point with w > 0.
+  double ScreenX(double xc, double wc) const { return (xc / wc * 0.5 + 0.5) * this->Width; }
+  double ScreenY(double yc, double wc) const { return (yc / wc * 0.5 + 0.5) * this->Height; }
+  PixelRect Bounds() const { return PixelRect{ 0, 0, this->Width, this->Height }; }
+};
+
+/**
+ * Renders cells into a Frame. One instance per thread; RenderCell writes only the pixels of
+ * the rectangle it is given, so threads may share a Frame with disjoint rectangles.
+ */
+class CellRenderer
+{
+public:
+  /// Channels of a control point: clip x, y, w, view depth, data, and the parametric w of the
+  /// sheet axis (the forward differences run on the first five).
+  static constexpr int NC = 6;
+
+  /**
+   * Renders one cell whose 64 control points of 4 channels (x, y, z, data; world coordinates)
+   * are laid out as in bvBernstein.h, under what the frame holds, within rect. Returns false
+   * (and counts it Invalid) when a control point is not finite.
+   */
+  bool RenderCell(const double* ctrl, const TransferFunctionTable& tf,
+    const RenderSettings& settings, Frame& frame, const PixelRect& rect, RenderStatistics& stats)
+  {
+    const PixelRect clip = rect.Intersect(frame.Bounds());
+    if (clip.Empty() || tf.Empty())
+    {
+      ++stats.Culled;
+      return true;
+    }
+    // 1. Control points to clip space and view depth.
+    double cp[64 * NC];
+    glm::dvec3 viewPos[64];
+    bool allInFront = true;
+    double minDepth = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < 64; ++i)
+    {
+      const double* p = ctrl + 4 * i;
+      if (!(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]) &&
+            std::isfinite(p[3])))
+      {
+        ++stats.Invalid;
+        return false;
+      }
+      const glm::dvec4 v = frame.WorldToView * glm::dvec4(p[0], p[1], p[2], 1.0);
+      const glm::dvec4 c = frame.ViewToClip * v;
+      viewPos[i] = glm::dvec3(v);
+      double* o = cp + NC * i;
+      o[0] = c.x;
+      o[1] = c.y;
+      o[2] = c.w;
+      o[3] = -v.z;
+      o[4] = p[3];
+      o[5] = 0.0; // set after orientation
+      minDepth = std::min(minDepth, -v.z);
+      if (!(c.w > 0.0) || -v.z < frame.NearDepth)
+        allInFront = false;
+    }
+    // 2. Screen bounds (convex hull property: valid when every control point is in front).
+    PixelRect box = clip;
+    if (allInFront)
+    {
+      double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+      for (int i = 0; i < 64; ++i)
+      {
+        const double sx = frame.ScreenX(cp[NC * i], cp[NC * i + 2]);
+        const double sy = frame.ScreenY(cp[NC * i + 1], cp[NC * i + 2]);
+        x0 = std::min(x0, sx);
+        x1 = std::max(x1, sx);
+        y0 = std::min(y0, sy);
+        y1 = std::max(y1, sy);
+      }
+      const double big = 1e9;
+      box = PixelRect{ static_cast<int>(std::floor(std::max(x0, -big))),
+        static_cast<int>(std::floor(std::max(y0, -big))),
+        static_cast<int>(std::ceil(std::min(x1, big))) + 1,
+        static_cast<int>(std::ceil(std::min(y1, big))) + 1 }
+              .Intersect(clip);
+    }
+    if (box.Empty() || this->Covered(frame, box, minDepth))
+    {
+      ++stats.Culled;
+      return true;
+    }
+    ++stats.Cells;
+
+    // 3. Orientation: w is the axis most along the view ray, sheet 0 nearest the viewer.
+    glm::dvec3 centre(0.0);
+    for (int i = 0; i < 64; ++i)
+      centre += viewPos[i];
+    centre /= 64.0;
+    const glm::dvec3 ray =
+      frame.Parallel || glm::length(centre) == 0.0 ? glm::dvec3(0, 0, -1) : glm::normalize(centre);
+    double along[3];
+    for (int axis = 0; axis < 3; ++axis)
+    {
+      glm::dvec3 e(0.0);
+      for (int j = 0; j < 4; ++j)
+        for (int k = 0; k < 4; ++k)
+          e += viewPos[AxisIndex(axis, 3, j, k)] - viewPos[AxisIndex(axis, 0, j, k)];
+      const double len = glm::length(e);
+      along[axis] = len > 0.0 ? glm::dot(e, ray) / len : 0.0;
+    }
+    int w = 0;
+    for (int axis = 1; axis < 3; ++axis)
+      if (std::fabs(along[axis]) > std::fabs(along[w]))
+        w = axis;
+    const int u = w == 0 ? 1 : 0;
+    const int v = 3 - u - w;
+    const int axes[3] = { u, v, w };
+    const bool flip[3] = { false, false, along[w] < 0.0 };
+    double oc[64 * NC];
+    PermuteSolid(cp, NC, axes, flip, oc);
+    for (int i = 0; i < 64; ++i)
+      oc[NC * i + 5] = (i / 16) / 3.0; // Bezier coefficients of the linear function w
+
+    // 4. Step counts.
+    double screenLen[3] = { 0, 0, 0 }, dataVar = 0.0;
+    for (int axis = 0; axis < 3; ++axis)
+      for (int j = 0; j < 4; ++j)
+        for (int k = 0; k < 4; ++k)
+        {
+          double s = 0.0, dv = 0.0;
+          for (int i = 0; i < 3; ++i)
+          {
+            const double* a = oc + NC * AxisIndex(axis, i, j, k);
+            const double* b = oc + NC * AxisIndex(axis, i + 1, j, k);
+            if (allInFront)
+              s += std::hypot(frame.ScreenX(b[0], b[2]) - frame.ScreenX(a[0], a[2]),
+                frame.ScreenY(b[1], b[2]) - frame.ScreenY(a[1], a[2]));
+            dv += std::fabs(b[4] - a[4]);
+          }
+          screenLen[axis] = std::max(screenLen[axis], s);
+          if (axis == 2)
+            dataVar = std::max(dataVar, dv);
+        }
+    const double scale = settings.StepScale > 0.0 ? settings.StepScale : 1.0;
+    const int maxSteps = std::max(settings.MaxSteps, 1);
+    auto steps = [&](double n)
+    {
+      if (!allInFront || !(n < maxSteps))
+        return maxSteps;
+      return std::max(static_cast<int>(std::ceil(n)), 1);
+    };
+    const int nu = steps(screenLen[0] * scale), nv = steps(screenLen[1] * scale);
+    const double range = tf.GetRangeMax() - tf.GetRangeMin();
+    const int nw = std::max(steps(screenLen[2] * scale),
+      std::min(steps(scale * settings.SheetsPerDataRange * dataVar / range), maxSteps));
+
+    // 5. Per-pixel state of this cell over its box.
+    const int bw = box.X1 - box.X0, bh = box.Y1 - box.Y0;
+    const size_t area = static_cast<size_t>(bw) * bh;
+    const float inf = std::numeric_limits<float>::infinity();
+    this->Entry.assign(area, Hit{ inf, 0.f, 0.f });
+    this->Exit.assign(area, Hit{ -inf, 0.f, 0.f });
+    this->Prev.assign(area, Hit{ std::numeric_limits<float>::quiet_NaN(), 0.f, 0.f });
+    this->Stamp.assign(area, -1);
+    auto local = [&](int x, int y) { return static_cast<size_t>(y - box.Y0) * bw + (x - box.X0); };
+
+    // 6. The six faces give each pixel's entry and exit. A face shared by two cells is
+    // tessellated identically by both (FaceMesh), so the exit of one is the entry of the next.
+    for (int face = 0; face < 6; ++face)
+    {
+      int fn[2];
+      this->FaceMesh(frame, oc, face / 2, (face % 2) * 3, scale, maxSteps, allInFront, fn);
+      RasterizeMesh(this->Mesh.data(), fn[0], fn[1], box,
+        [&](int x, int y, float d, float s, float wp)
+        {
+          const size_t l = local(x, y);
+          if (d < this->Entry[l].D)
+            this->Entry[l] = Hit{ d, s, wp };
+          if (d > this->Exit[l].D)
+            this->Exit[l] = Hit{ d, s, wp };
+        });
+    }
+
+    // 7. The interior sheets by forward differences; each hit ends a segment.
+    auto composite = [&](size_t l, int x, int y, const Hit& a, const Hit& b)
+    {
+      this->Segment(frame, static_cast<size_t>(y) * frame.Width + x, a, b, tf, settings, stats);
+      this->Prev[l] = b;
+    };
+    double fc[64 * 5];
+    for (int i = 0; i < 64; ++i)
+      for (int ch = 0; ch < 5; ++ch)
+        fc[5 * i + ch] = oc[NC * i + ch];
+    this->FD.Setup(fc, 5, nu, nv, nw);
+    const size_t sheetVerts = static_cast<size_t>(nu + 1) * (nv + 1);
+    this->Sheet.resize(sheetVerts * 5);
+    this->Mesh.resize(sheetVerts);
+    for (int r = 0; r < nw; ++r)
+    {
+      this->FD.NextSheet(this->Sheet.data());
+      if (r == 0)
+        continue; // the front face
+      stats.Samples += static_cast<long long>(sheetVerts);
+      const float wp = static_cast<float>(r) / nw;
+      for (size_t i = 0; i < sheetVerts; ++i)
+        this->Project(frame, &this->Sheet[i * 5], wp, this->Mesh[i]);
+      RasterizeMesh(this->Mesh.data(), nu, nv, box,
+        [&](int x, int y, float d, float s, float wq)
+        {
+          const size_t l = local(x, y);
+          if (this->Stamp[l] == r)
+          {
+            ++stats.Redundant;
+            return;
+          }
+          this->Stamp[l] = r;
+          const Hit& exit = this->Exit[l];
+          if (!(exit.D > this->Entry[l].D))
+            return; // outside the cell's faces (a sliver of the tessellation)
+          Hit& prev = this->Prev[l];
+          if (std::isnan(prev.D))
+            prev = this->Entry[l];
+          if (d > prev.D && d < exit.D)
+            composite(l, x, y, prev, Hit{ d, s, wq });
+        });
+    }
+    // 8. The last segment of every pixel: to the exit.
+    for (int y = box.Y0; y < box.Y1; ++y)
+      for (int x = box.X0; x < box.X1; ++x)
+      {
+        const size_t l = local(x, y);
+        const Hit& exit = this->Exit[l];
+        if (!(exit.D > -inf))
+          continue;
+        Hit prev = this->Prev[l];
+        if (std::isnan(prev.D))
+          prev = this->Entry[l];
+        if (!(prev.D < inf))
+          continue;
+        if (exit.D > prev.D)
+          composite(l, x, y, prev, exit);
+      }
+    return true;
+  }
+
+private:
+  struct Hit
+  {
+    float D, S, W; // view depth, data value, parametric w
+  };
+
+  /// True when no pixel of box can take anything from a cell starting at minDepth.
+  static bool Covered(const Frame& frame, const PixelRect& box, double minDepth)
+  {
+    for (int y = box.Y0; y < box.Y1; ++y)
+      for (int x = box.X0; x < box.X1; ++x)
+      {
+        const size_t pix = static_cast<size_t>(y) * frame.Width + x;
+        if (!frame.Color[pix].Saturated() && minDepth < frame.OpaqueDepth[pix])
+          return false;
+      }
+    return true;
+  }
+
+  /// Cubic Bernstein weights at t = i / n, i = 0..n: out[4 i + k].
+  static void Basis(int n, std::vector<double>& out)
+  {
+    out.resize(4 * static_cast<size_t>(n + 1));
+    for (int i = 0; i <= n; ++i)
+    {
+      const double t = static_cast<double>(i) / n, s = 1.0 - t;
+      out[4 * i] = s * s * s;
+      out[4 * i + 1] = 3 * s * s * t;
+      out[4 * i + 2] = 3 * s * t * t;
+      out[4 * i + 3] = t * t * t;
+    }
+  }
+
+  /**
+   * Tessellates face (axis, index 0 or 3) of the oriented solid oc into this->Mesh, fn = its
+   * step counts. The face's 16 control points are first put into a canonical order (of the 8
+   * symmetries of the 4 x 4 net, the one whose first corner is lexicographically smallest in
+   * clip space, then whose second corner precedes its third), and the step counts come from
+   * the face alone: two cells sharing the face, whatever their orientation, produce the same
+   * vertices and triangles bit for bit.
+   */
+  void FaceMesh(const Frame& frame, const double* oc, int axis, int index, double scale,
+    int maxSteps, bool allInFront, int fn[2])
+  {
+    // Face net f(a, b), a, b in 0..3, as indices into oc.
+    int net[16];
+    for (int b = 0; b < 4; ++b)
+      for (int a = 0; a < 4; ++a)
+      {
+        int ijk[3];
+        ijk[axis] = index;
+        ijk[axis == 0 ? 1 : 0] = a;
+        ijk[axis == 2 ? 1 : 2] = b;
+        net[a + 4 * b] = ijk[0] + 4 * ijk[1] + 16 * ijk[2];
+      }
+    auto less = [oc](int p, int q)
+    {
+      for (int ch = 0; ch < 4; ++ch)
+      {
+        const double x = oc[NC * p + ch], y = oc[NC * q + ch];
+        if (x != y)
+          return x < y;
+      }
+      return false;
+    };
+    // The 8 symmetries: optional transpose, then flips of a and b.
+    int best[16];
+    bool have = false;
+    for (int sym = 0; sym < 8; ++sym)
+    {
+      int cand[16];
+      for (int b = 0; b < 4; ++b)
+        for (int a = 0; a < 4; ++a)
+        {
+          int sa = (sym & 1) ? 3 - a : a, sb = (sym & 2) ? 3 - b : b;
+          if (sym & 4)
+            std::swap(sa, sb);
+          cand[a + 4 * b] = net[sa + 4 * sb];
+        }
+      bool better = !have;
+      if (have)
+      {
+        if (less(cand[0], best[0]))
+          better = true;
+        else if (!less(best[0], cand[0]))
+          better = less(cand[3], cand[12]) && !less(best[3], best[12]);
+      }
+      if (better)
+      {
+        std::copy(cand, cand + 16, best);
+        have = true;
+      }
+    }
+    // Step counts from the face's own control polygons.
+    double len[2] = { 0, 0 };
+    if (allInFront)
+      for (int dir = 0; dir < 2; ++dir)
+        for (int j = 0; j < 4; ++j)
+        {
+          double s = 0.0;
+          for (int i = 0; i < 3; ++i)
+          {
+            const double* p = oc + NC * best[dir == 0 ? i + 4 * j : j + 4 * i];
+            const double* q = oc + NC * best[dir == 0 ? i + 1 + 4 * j : j + 4 * (i + 1)];
+            s += std::hypot(frame.ScreenX(q[0], q[2]) - frame.ScreenX(p[0], p[2]),
+              frame.ScreenY(q[1], q[2]) - frame.ScreenY(p[1], p[2]));
+          }
+          len[dir] = std::max(len[dir], s);
+        }
+    for (int dir = 0; dir < 2; ++dir)
+    {
+      const double n = len[dir] * scale;
+      fn[dir] =
+        !allInFront || !(n < maxSteps) ? maxSteps : std::max(static_cast<int>(std::ceil(n)), 1);
+      Basis(fn[dir], this->Bases[dir]);
+    }
+    this->Mesh.resize(static_cast<size_t>(fn[0] + 1) * (fn[1] + 1));
+    for (int q = 0; q <= fn[1]; ++q)
+      for (int p = 0; p <= fn[0]; ++p)
+      {
+        double val[NC] = { 0, 0, 0, 0, 0, 0 };
+        for (int b = 0; b < 4; ++b)
+          for (int a = 0; a < 4; ++a)
+          {
+            const double wgt = this->Bases[0][4 * p + a] * this->Bases[1][4 * q + b];
+            const double* c = oc + NC * best[a + 4 * b];
+            for (int ch = 0; ch < NC; ++ch)
+              val[ch] += wgt * c[ch];
+          }
+        this->Project(frame, val, static_cast<float>(val[5]),
+          this->Mesh[static_cast<size_t>(q) * (fn[0] + 1) + p]);
+      }
+  }
+
+  static void Project(const Frame& frame, const double* val, float wp, RasterVertex& out)
+  {
+    out.Valid = val[2] > 0.0 && val[3] >= frame.NearDepth;
+    out.Depth = static_cast<float>(val[3]);
+    out.Value = static_cast<float>(val[4]);
+    out.W = wp;
+    if (out.Valid)
+      SetScreenPosition(out, frame.ScreenX(val[0], val[2]), frame.ScreenY(val[1], val[2]));
+  }
+
+  /// Composites the ray segment a -> b (a.D < b.D) at pixel pix.
+  static void Segment(Frame& frame, size_t pix, const Hit& a, const Hit& b,
+    const TransferFunctionTable& tf, const RenderSettings& settings, RenderStatistics& stats)
+  {
+    Pixel& out = frame.Color[pix];
+    const float opaque = frame.OpaqueDepth[pix];
+    if (out.Saturated() || !(a.D < opaque))
+    {
+      ++stats.Hidden;
+      return;
+    }
+    float t = 1.f, d1 = b.D;
+    if (d1 > opaque)
+    {
+      t = (opaque - a.D) / (b.D - a.D);
+      d1 = opaque;
+    }
+    const double s = a.S + 0.5 * t * (b.S - a.S);
+    float c[5];
+    tf.Lookup(s, c);
+    double alpha;
+    switch (settings.Opacity)
+    {
+      case OpacityMode::Physical:
+      {
+        const double ds = (d1 - a.D) * static_cast<double>(frame.RayFactor[pix]);
+        alpha = -std::expm1(c[4] * ds / settings.UnitDistance);
+        break;
+      }
+      case OpacityMode::PerLayer:
+        alpha = -std::expm1(c[4] * t * std::fabs(b.W - a.W) / settings.Thickness);
+        break;
+      default:
+        alpha = c[3];
+    }
+    ++stats.Composited;
+    if (!(alpha > 0.0))
+      return;
+    if (!(frame.FrontDepth[pix] < std::numeric_limits<float>::infinity()))
+      frame.FrontDepth[pix] = a.D;
+    CompositeUnder(out, c[0], c[1], c[2], static_cast<float>(alpha));
+  }
+
+  ForwardDifferencer FD;
+  std::vector<double> Sheet;
+  std::vector<double> Bases[2];
+  std::vector<RasterVertex> Mesh;
+  std::vector<Hit> Entry, Exit, Prev;
+  std::vector<int> Stamp;
+};
+
+} // namespace bv
+
+#endif

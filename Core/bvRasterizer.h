@@ -1,0 +1,167 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @file bvRasterizer.h
+ * @brief Watertight scan conversion of micro-triangles with the pixel-centre rule (VTK-free).
+ *
+ * Bethel (1993, section 3) names three ways to give the samples of a sheet to pixels; rounding
+ * each sample to its nearest pixel double-counts pixels along shared edges (the seams). This is
+ * the third: the sheet is a mesh of micro-quads between its forward-difference vertices, each
+ * split into two triangles and scan-converted with the pixel-centre rule and a top-left tie
+ * rule on fixed-point (1/256 pixel) vertices with exact integer edge functions. Two triangles
+ * sharing an edge then never both own a pixel centre on it, and a mesh that does not fold in
+ * projection covers each pixel centre inside it exactly once.
+ */
+#ifndef bvRasterizer_h
+#define bvRasterizer_h
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+namespace bv
+{
+
+/// Sub-pixel resolution of the fixed-point vertices: 2^SubPixelBits per pixel.
+constexpr int SubPixelBits = 8;
+constexpr int64_t SubPixelScale = int64_t(1) << SubPixelBits;
+/// Vertices farther than this (pixels) from the origin are rejected (integer range guard).
+constexpr double MaxScreenCoordinate = double(1 << 21);
+
+/// A projected vertex: fixed-point screen position and the attributes interpolated across it.
+struct RasterVertex
+{
+  int64_t X = 0, Y = 0; // pixels * SubPixelScale, y up, pixel (i, j) centred at (i + .5, j + .5)
+  float Depth = 0.f;    // view depth (distance along -z in eye space)
+  float Value = 0.f;    // data value
+  float W = 0.f;        // parametric coordinate across the sheets
+  bool Valid = false;   // in front of the near plane and inside the integer range
+};
+
+/// Pixel rectangle [X0, X1) x [Y0, Y1).
+struct PixelRect
+{
+  int X0 = 0, Y0 = 0, X1 = 0, Y1 = 0;
+  bool Empty() const { return this->X1 <= this->X0 || this->Y1 <= this->Y0; }
+  PixelRect Intersect(const PixelRect& o) const
+  {
+    return PixelRect{ std::max(this->X0, o.X0), std::max(this->Y0, o.Y0), std::min(this->X1, o.X1),
+      std::min(this->Y1, o.Y1) };
+  }
+};
+
+/// Sets the fixed-point position of v from screen coordinates in pixels.
+inline bool SetScreenPosition(RasterVertex& v, double x, double y)
+{
+  if (!(std::fabs(x) < MaxScreenCoordinate && std::fabs(y) < MaxScreenCoordinate))
+  {
+    v.Valid = false; // also NaN
+    return false;
+  }
+  v.X = static_cast<int64_t>(std::llround(x * SubPixelScale));
+  v.Y = static_cast<int64_t>(std::llround(y * SubPixelScale));
+  return true;
+}
+
+namespace detail
+{
+inline int64_t Edge(const RasterVertex& a, const RasterVertex& b, int64_t px, int64_t py)
+{
+  return (b.X - a.X) * (py - a.Y) - (b.Y - a.Y) * (px - a.X);
+}
+/// Top-left rule for counter-clockwise triangles with y up: left edges run downwards, top
+/// edges run leftwards. Opposite directions of one edge get opposite answers.
+inline bool OwnsTies(const RasterVertex& a, const RasterVertex& b)
+{
+  const int64_t dy = b.Y - a.Y, dx = b.X - a.X;
+  return dy < 0 || (dy == 0 && dx < 0);
+}
+/// Smallest pixel index whose centre is >= v (fixed point), and largest whose centre is <= v.
+inline int64_t FirstCentreAtOrAbove(int64_t v)
+{
+  const int64_t t = v - SubPixelScale / 2;
+  return t >= 0 ? (t + SubPixelScale - 1) / SubPixelScale : -((-t) / SubPixelScale);
+}
+inline int64_t LastCentreAtOrBelow(int64_t v)
+{
+  const int64_t t = v - SubPixelScale / 2;
+  return t >= 0 ? t / SubPixelScale : -((-t + SubPixelScale - 1) / SubPixelScale);
+}
+} // namespace detail
+
+/**
+ * Calls fragment(x, y, depth, value, w) for every pixel of rect whose centre the triangle owns.
+ * Degenerate (zero-area) and invalid triangles produce nothing.
+ */
+template <typename Fragment>
+inline void RasterizeTriangle(const RasterVertex& a, const RasterVertex& b0, const RasterVertex& c0,
+  const PixelRect& rect, Fragment&& fragment)
+{
+  if (!a.Valid || !b0.Valid || !c0.Valid)
+    return;
+  int64_t area = detail::Edge(a, b0, c0.X, c0.Y);
+  if (area == 0)
+    return;
+  const RasterVertex* b = &b0;
+  const RasterVertex* c = &c0;
+  if (area < 0)
+  {
+    std::swap(b, c);
+    area = -area;
+  }
+  const int64_t minX = std::min({ a.X, b->X, c->X }), maxX = std::max({ a.X, b->X, c->X });
+  const int64_t minY = std::min({ a.Y, b->Y, c->Y }), maxY = std::max({ a.Y, b->Y, c->Y });
+  const int64_t x0 = std::max<int64_t>(detail::FirstCentreAtOrAbove(minX), rect.X0);
+  const int64_t x1 = std::min<int64_t>(detail::LastCentreAtOrBelow(maxX), rect.X1 - 1);
+  const int64_t y0 = std::max<int64_t>(detail::FirstCentreAtOrAbove(minY), rect.Y0);
+  const int64_t y1 = std::min<int64_t>(detail::LastCentreAtOrBelow(maxY), rect.Y1 - 1);
+  if (x0 > x1 || y0 > y1)
+    return;
+  const bool tie0 = detail::OwnsTies(*b, *c), tie1 = detail::OwnsTies(*c, a),
+             tie2 = detail::OwnsTies(a, *b);
+  const double inv = 1.0 / static_cast<double>(area);
+  for (int64_t y = y0; y <= y1; ++y)
+  {
+    const int64_t py = y * SubPixelScale + SubPixelScale / 2;
+    for (int64_t x = x0; x <= x1; ++x)
+    {
+      const int64_t px = x * SubPixelScale + SubPixelScale / 2;
+      const int64_t e0 = detail::Edge(*b, *c, px, py);
+      const int64_t e1 = detail::Edge(*c, a, px, py);
+      const int64_t e2 = detail::Edge(a, *b, px, py);
+      if ((e0 > 0 || (e0 == 0 && tie0)) && (e1 > 0 || (e1 == 0 && tie1)) &&
+        (e2 > 0 || (e2 == 0 && tie2)))
+      {
+        const double l0 = e0 * inv, l1 = e1 * inv, l2 = e2 * inv;
+        fragment(static_cast<int>(x), static_cast<int>(y),
+          static_cast<float>(l0 * a.Depth + l1 * b->Depth + l2 * c->Depth),
+          static_cast<float>(l0 * a.Value + l1 * b->Value + l2 * c->Value),
+          static_cast<float>(l0 * a.W + l1 * b->W + l2 * c->W));
+      }
+    }
+  }
+}
+
+/**
+ * Scan-converts a mesh of (nu + 1) x (nv + 1) vertices (u fastest) as nu x nv quads, each split
+ * along its (p, q) - (p + 1, q + 1) diagonal.
+ */
+template <typename Fragment>
+inline void RasterizeMesh(
+  const RasterVertex* verts, int nu, int nv, const PixelRect& rect, Fragment&& fragment)
+{
+  const int stride = nu + 1;
+  for (int q = 0; q < nv; ++q)
+    for (int p = 0; p < nu; ++p)
+    {
+      const RasterVertex& v00 = verts[q * stride + p];
+      const RasterVertex& v10 = verts[q * stride + p + 1];
+      const RasterVertex& v01 = verts[(q + 1) * stride + p];
+      const RasterVertex& v11 = verts[(q + 1) * stride + p + 1];
+      RasterizeTriangle(v00, v10, v11, rect, fragment);
+      RasterizeTriangle(v00, v11, v01, rect, fragment);
+    }
+}
+
+} // namespace bv
+
+#endif
