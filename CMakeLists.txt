@@ -76,9 +76,9 @@ if (BUILD_TESTING)
   file(MAKE_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/Testing/Temporary")
 endif ()
 
-# BezierVolume::Rendering (the volume mapper) joins these when it lands (issue 4).
 set(_bezier_volume_module_files
-  "${CMAKE_CURRENT_SOURCE_DIR}/Filters/vtk.module")
+  "${CMAKE_CURRENT_SOURCE_DIR}/Filters/vtk.module"
+  "${CMAKE_CURRENT_SOURCE_DIR}/Rendering/vtk.module")
 
 if (BEZIERVOLUME_BUILD_PLUGIN)
   paraview_plugin_scan(
@@ -97,7 +97,7 @@ if (BEZIERVOLUME_BUILD_PLUGIN)
 else ()
   vtk_module_scan(
     MODULE_FILES ${_bezier_volume_module_files}
-    REQUEST_MODULES BezierVolume::Filters
+    REQUEST_MODULES BezierVolume::Filters BezierVolume::Rendering
     PROVIDES_MODULES _bezier_volume_modules
     ENABLE_TESTS DEFAULT)
   vtk_module_build(
@@ -109,7 +109,7 @@ endif ()
 if (BEZIERVOLUME_WRAP_PYTHON)
   vtk_module_python_default_destination(_bezier_volume_python_destination)
   vtk_module_wrap_python(
-    MODULES BezierVolume::Filters
+    MODULES BezierVolume::Filters BezierVolume::Rendering
     TARGET BezierVolume::Python
     PYTHON_PACKAGE bezier_volume
     MODULE_DESTINATION "${_bezier_volume_python_destination}"

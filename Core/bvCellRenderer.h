@@ -225,54 +225,16 @@ public:
       ++stats.Culled;
       return true;
     }
-    // 1. Control points to clip space and view depth.
+    // 1-2. Control points to clip space and view depth; screen bounds.
     double cp[64 * NC];
     glm::dvec3 viewPos[64];
     bool allInFront = true;
-    double minDepth = std::numeric_limits<double>::infinity();
-    for (int i = 0; i < 64; ++i)
+    double minDepth = 0.0;
+    PixelRect box;
+    if (!Transform(ctrl, frame, clip, cp, viewPos, box, minDepth, allInFront))
     {
-      const double* p = ctrl + 4 * i;
-      if (!(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]) &&
-            std::isfinite(p[3])))
-      {
-        ++stats.Invalid;
-        return false;
-      }
-      const glm::dvec4 v = frame.WorldToView * glm::dvec4(p[0], p[1], p[2], 1.0);
-      const glm::dvec4 c = frame.ViewToClip * v;
-      viewPos[i] = glm::dvec3(v);
-      double* o = cp + NC * i;
-      o[0] = c.x;
-      o[1] = c.y;
-      o[2] = c.w;
-      o[3] = -v.z;
-      o[4] = p[3];
-      o[5] = 0.0; // set after orientation
-      minDepth = std::min(minDepth, -v.z);
-      if (!(c.w > 0.0) || -v.z < frame.NearDepth)
-        allInFront = false;
-    }
-    // 2. Screen bounds (convex hull property: valid when every control point is in front).
-    PixelRect box = clip;
-    if (allInFront)
-    {
-      double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
-      for (int i = 0; i < 64; ++i)
-      {
-        const double sx = frame.ScreenX(cp[NC * i], cp[NC * i + 2]);
-        const double sy = frame.ScreenY(cp[NC * i + 1], cp[NC * i + 2]);
-        x0 = std::min(x0, sx);
-        x1 = std::max(x1, sx);
-        y0 = std::min(y0, sy);
-        y1 = std::max(y1, sy);
-      }
-      const double big = 1e9;
-      box = PixelRect{ static_cast<int>(std::floor(std::max(x0, -big))),
-        static_cast<int>(std::floor(std::max(y0, -big))),
-        static_cast<int>(std::ceil(std::min(x1, big))) + 1,
-        static_cast<int>(std::ceil(std::min(y1, big))) + 1 }
-              .Intersect(clip);
+      ++stats.Invalid;
+      return false;
     }
     if (box.Empty() || this->Covered(frame, box, minDepth))
     {
@@ -433,7 +395,71 @@ public:
     return true;
   }
 
+  /**
+   * Screen bounds (pixels, clipped to rect) and smallest view depth of a cell from its control
+   * points (convex hull). Returns false when a control point is not finite. A cell reaching
+   * behind the near plane gets all of rect.
+   */
+  static bool CellBounds(
+    const double* ctrl, const Frame& frame, const PixelRect& rect, PixelRect& box, double& minDepth)
+  {
+    double cp[64 * NC];
+    glm::dvec3 viewPos[64];
+    bool allInFront = true;
+    return Transform(ctrl, frame, rect, cp, viewPos, box, minDepth, allInFront);
+  }
+
 private:
+  static bool Transform(const double* ctrl, const Frame& frame, const PixelRect& clip, double* cp,
+    glm::dvec3* viewPos, PixelRect& box, double& minDepth, bool& allInFront)
+  {
+    allInFront = true;
+    minDepth = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < 64; ++i)
+    {
+      const double* p = ctrl + 4 * i;
+      if (!(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]) &&
+            std::isfinite(p[3])))
+      {
+        return false;
+      }
+      const glm::dvec4 v = frame.WorldToView * glm::dvec4(p[0], p[1], p[2], 1.0);
+      const glm::dvec4 c = frame.ViewToClip * v;
+      viewPos[i] = glm::dvec3(v);
+      double* o = cp + NC * i;
+      o[0] = c.x;
+      o[1] = c.y;
+      o[2] = c.w;
+      o[3] = -v.z;
+      o[4] = p[3];
+      o[5] = 0.0; // set after orientation
+      minDepth = std::min(minDepth, -v.z);
+      if (!(c.w > 0.0) || -v.z < frame.NearDepth)
+        allInFront = false;
+    }
+    box = clip;
+    if (allInFront)
+    {
+      double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+      for (int i = 0; i < 64; ++i)
+      {
+        const double sx = frame.ScreenX(cp[NC * i], cp[NC * i + 2]);
+        const double sy = frame.ScreenY(cp[NC * i + 1], cp[NC * i + 2]);
+        x0 = std::min(x0, sx);
+        x1 = std::max(x1, sx);
+        y0 = std::min(y0, sy);
+        y1 = std::max(y1, sy);
+      }
+      const double big = 1e9;
+      box = PixelRect{ static_cast<int>(std::floor(std::max(x0, -big))),
+        static_cast<int>(std::floor(std::max(y0, -big))),
+        static_cast<int>(std::ceil(std::min(x1, big))) + 1,
+        static_cast<int>(std::ceil(std::min(y1, big))) + 1 }
+              .Intersect(clip);
+    }
+    return true;
+  }
+
   struct Hit
   {
     float D, S, W; // view depth, data value, parametric w

@@ -1,8 +1,9 @@
 paraview_add_plugin(BezierVolume
   VERSION "${PROJECT_VERSION}"
-  MODULES BezierVolume::Filters
+  MODULES BezierVolume::Filters BezierVolume::Rendering
   MODULE_FILES
     "${PROJECT_SOURCE_DIR}/Filters/vtk.module"
+    "${PROJECT_SOURCE_DIR}/Rendering/vtk.module"
 
   MODULE_ARGS ${_bezier_volume_test_args}
   SERVER_MANAGER_XML BezierVolume.xml

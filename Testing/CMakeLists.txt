@@ -34,5 +34,5 @@ endif ()
 if (BEZIERVOLUME_WRAP_PYTHON AND BEZIERVOLUME_SYSTEM_PYTHON)
   bezier_volume_test(BezierVolume-python3-Import
     ${BEZIERVOLUME_SYSTEM_PYTHON} -c
-    "from bezier_volume import vtkStructuredGridToBezierHexahedra, vtkBezierVolumeSource; s = vtkBezierVolumeSource(); f = vtkStructuredGridToBezierHexahedra(); f.SetInputConnection(s.GetOutputPort()); f.Update(); assert f.GetOutput().GetNumberOfCells() == 3; print('ok')")
+    "from bezier_volume import vtkStructuredGridToBezierHexahedra, vtkBezierVolumeSource, vtkBezierVolumeMapper; s = vtkBezierVolumeSource(); f = vtkStructuredGridToBezierHexahedra(); f.SetInputConnection(s.GetOutputPort()); f.Update(); assert f.GetOutput().GetNumberOfCells() == 3; m = vtkBezierVolumeMapper(); m.SetOpacityModeToPerLayer(); assert m.GetOpacityMode() == m.PER_LAYER; m.SetStepScale(100); assert m.GetStepScale() == 8.0; print('ok')")
 endif ()

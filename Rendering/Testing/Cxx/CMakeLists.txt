@@ -1,0 +1,11 @@
+# Regression images (baselines in ../Data/Baseline) and window-free numbers.
+vtk_add_test_cxx(vtkBezierVolumeRenderingCxxTests tests
+  TestBezierVolumeMapperSphere.cxx
+  TestBezierVolumeMapperModes.cxx
+  TestBezierVolumeMapperBluntFin.cxx
+  TestBezierVolumeMapperNumbers.cxx,NO_VALID)
+vtk_test_cxx_executable(vtkBezierVolumeRenderingCxxTests tests)
+target_compile_definitions(vtkBezierVolumeRenderingCxxTests PRIVATE
+  "BEZIERVOLUME_DATA_DIR=\"${BEZIERVOLUME_DATA_DIR}\"")
+set_tests_properties(BezierVolume::RenderingCxx-TestBezierVolumeMapperBluntFin
+  PROPERTIES SKIP_RETURN_CODE 125)

@@ -1,0 +1,358 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The mapper's window-free path (RenderImage) on numbers:
+// 1. the image of a structured grid equals the image of the filter's Bezier cells of it;
+// 2. a homogeneous slab of thickness L meshed with strongly non-uniform warped cells gives, in
+//    Physical mode, 1 - (1 - a)^(ds/u) at each covered pixel within 1% (ds its ray's path);
+// 3. a single cell in PerLayer mode gives alpha_voxel; MinZ and Topological agree on it;
+// 4. bad input: clear messages, no crash (no scalars, cell scalars, 2-D grid, mixed cells).
+#include "vtkBezierVolumeMapper.h"
+#include "vtkBezierVolumeSource.h"
+#include "vtkCamera.h"
+#include "vtkCellArray.h"
+#include "vtkCellData.h"
+#include "vtkCommand.h"
+#include "vtkDoubleArray.h"
+#include "vtkFloatArray.h"
+#include "vtkMatrix4x4.h"
+#include "vtkNew.h"
+#include "vtkPiecewiseFunction.h"
+#include "vtkPointData.h"
+#include "vtkPoints.h"
+#include "vtkStructuredGrid.h"
+#include "vtkStructuredGridToBezierHexahedra.h"
+#include "vtkUnstructuredGrid.h"
+#include "vtkVolumeProperty.h"
+
+#include "bvMapperTestUtilities.h"
+
+#include <cmath>
+#include <iostream>
+#include <string>
+
+namespace
+{
+int Failures = 0;
+#define CHECK(cond, what)                                                                          \
+  do                                                                                               \
+  {                                                                                                \
+    if (!(cond))                                                                                   \
+    {                                                                                              \
+      std::cerr << __LINE__ << ": " << what << "\n";                                               \
+      ++Failures;                                                                                  \
+    }                                                                                              \
+  } while (0)
+
+class MessageCounter : public vtkCommand
+{
+public:
+  static MessageCounter* New() { return new MessageCounter; }
+  void Execute(vtkObject*, unsigned long event, void* data) override
+  {
+    const std::string text = data ? static_cast<const char*>(data) : "";
+    if (event == vtkCommand::ErrorEvent)
+    {
+      ++this->Errors;
+      this->Last = text;
+    }
+    else
+    {
+      ++this->Warnings;
+      this->LastWarning = text;
+    }
+  }
+  int Errors = 0, Warnings = 0;
+  std::string Last, LastWarning;
+};
+
+struct View
+{
+  vtkNew<vtkCamera> Camera;
+  int Size = 96;
+  vtkMatrix4x4* WorldToView() { return this->Camera->GetModelViewTransformMatrix(); }
+  vtkMatrix4x4* Projection() { return this->Camera->GetProjectionTransformMatrix(1.0, -1, 1); }
+};
+
+bool Render(
+  vtkBezierVolumeMapper* mapper, vtkVolumeProperty* property, View& view, vtkFloatArray* rgba)
+{
+  vtkNew<vtkFloatArray> depth;
+  return mapper->RenderImage(
+           property, view.WorldToView(), view.Projection(), view.Size, view.Size, rgba, depth) == 1;
+}
+
+// 1. Structured input vs the filter's Bezier cells.
+void TestStructuredEqualsBezier()
+{
+  vtkNew<vtkBezierVolumeSource> source;
+  source->SetShapeToWarpedGrid();
+  source->SetDimensions(6, 5, 4);
+  source->Update();
+  double range[2];
+  source->GetOutput()->GetPointData()->GetScalars()->GetRange(range);
+  auto property = HueRampProperty(range[0], range[1], 0.7, 0.3);
+  vtkNew<vtkStructuredGridToBezierHexahedra> filter;
+  filter->SetInputConnection(source->GetOutputPort());
+  filter->Update();
+  View view;
+  view.Camera->SetPosition(2.5, -2.0, 3.0);
+  view.Camera->SetFocalPoint(0.5, 0.5, 0.5);
+  view.Camera->SetViewUp(0, 0, 1);
+  view.Camera->SetClippingRange(0.5, 10);
+  for (int sort : { vtkBezierVolumeMapper::SORT_TOPOLOGICAL, vtkBezierVolumeMapper::SORT_MIN_Z })
+  {
+    vtkNew<vtkBezierVolumeMapper> structured, bezier;
+    structured->SetInputConnection(source->GetOutputPort());
+    bezier->SetInputConnection(filter->GetOutputPort());
+    structured->SetSortMode(sort);
+    bezier->SetSortMode(sort);
+    structured->Update();
+    bezier->Update();
+    vtkNew<vtkFloatArray> a, b;
+    CHECK(Render(structured, property, view, a) && Render(bezier, property, view, b),
+      "RenderImage failed");
+    double worst = 0.0, sum = 0.0, diff = 0.0;
+    int differ = 0;
+    for (vtkIdType i = 0; i < a->GetNumberOfValues(); ++i)
+    {
+      const double d = std::fabs(a->GetValue(i) - b->GetValue(i));
+      worst = std::max(worst, d);
+      sum += a->GetValue(i);
+      diff += d;
+      differ += d > 1e-4;
+    }
+    std::cout << "structured vs Bezier cells: worst " << worst << ", mean "
+              << diff / a->GetNumberOfValues() << ", " << differ << " of " << a->GetNumberOfValues()
+              << " values differ by more than 1e-4\n";
+    CHECK(sum > 100.0, "the warped grid's image is almost empty: " << sum);
+    // Equal but for the last bits of the lattice (the filter builds it globally, the mapper per
+    // cell), which can move a pixel centre across the edge of a face seen edge-on.
+    CHECK(worst < 0.01 && diff / a->GetNumberOfValues() < 1e-4,
+      "structured and Bezier-cell images differ by " << worst << " (mean "
+                                                     << diff / a->GetNumberOfValues() << ")");
+    CHECK(structured->GetNumberOfCellsRendered() == 60 && bezier->GetNumberOfCellsRendered() == 60,
+      "cells rendered " << structured->GetNumberOfCellsRendered() << " and "
+                        << bezier->GetNumberOfCellsRendered());
+    if (sort == vtkBezierVolumeMapper::SORT_TOPOLOGICAL)
+    {
+      CHECK(structured->GetNumberOfCellsInCycles() == 0 && bezier->GetNumberOfCellsInCycles() == 0,
+        "cycles in a convex grid");
+    }
+  }
+}
+
+// 2. The homogeneous warped slab, Physical mode, perspective from the top.
+void TestSlab()
+{
+  const double L = 0.8, u = 0.5, alpha = 0.3;
+  const int n = 6;
+  vtkNew<vtkStructuredGrid> grid;
+  grid->SetDimensions(n, n, n);
+  vtkNew<vtkPoints> points;
+  vtkNew<vtkDoubleArray> scalars;
+  scalars->SetName("density");
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i)
+      {
+        const double s = double(i) / (n - 1), t = double(j) / (n - 1), r = double(k) / (n - 1);
+        points->InsertNextPoint(s + 0.04 * std::sin(2 * M_PI * t),
+          t + 0.04 * std::sin(2 * M_PI * s),
+          L * (r + 0.12 * std::sin(M_PI * r) * std::sin(2 * M_PI * s + 1.0) * (1 + t)));
+        scalars->InsertNextValue(2.0);
+      }
+  grid->SetPoints(points);
+  grid->GetPointData()->SetScalars(scalars);
+  vtkNew<vtkVolumeProperty> property;
+  vtkNew<vtkPiecewiseFunction> opacity;
+  opacity->AddPoint(0.0, alpha);
+  opacity->AddPoint(4.0, alpha);
+  property->SetScalarOpacity(opacity);
+  property->SetScalarOpacityUnitDistance(u);
+  View view;
+  view.Camera->SetPosition(0.5, 0.5, 3.0);
+  view.Camera->SetFocalPoint(0.5, 0.5, 0.0);
+  view.Camera->SetViewUp(0, 1, 0);
+  view.Camera->SetViewAngle(25.0);
+  view.Camera->SetClippingRange(0.5, 5.0);
+  vtkNew<vtkBezierVolumeMapper> mapper;
+  mapper->SetInputData(grid);
+  vtkNew<vtkFloatArray> rgba;
+  CHECK(Render(mapper, property, view, rgba), "slab: RenderImage failed");
+  vtkNew<vtkMatrix4x4> inv;
+  vtkMatrix4x4::Invert(view.Projection(), inv);
+  int covered = 0, bad = 0;
+  double worst = 0.0;
+  const double half = std::tan(12.5 * M_PI / 180.0);
+  for (int y = 0; y < view.Size; ++y)
+    for (int x = 0; x < view.Size; ++x)
+    {
+      const double nx = 2.0 * (x + 0.5) / view.Size - 1.0, ny = 2.0 * (y + 0.5) / view.Size - 1.0;
+      // The ray's footprint at the slab's bottom (depth 3) and top (depth 3 - L).
+      bool inside = true;
+      for (double d : { 3.0, 3.0 - L })
+      {
+        const double wx = 0.5 + nx * d * half, wy = 0.5 + ny * d * half;
+        inside = inside && wx > 0.1 && wx < 0.9 && wy > 0.1 && wy < 0.9;
+      }
+      if (!inside)
+        continue;
+      ++covered;
+      const double factor = std::sqrt(1.0 + std::pow(nx * half, 2) + std::pow(ny * half, 2));
+      const double expect = 1.0 - std::pow(1.0 - alpha, L * factor / u);
+      const double a = rgba->GetComponent(y * view.Size + x, 3);
+      const double err = std::fabs(a - expect) / expect;
+      worst = std::max(worst, err);
+      bad += err > 0.01;
+    }
+  CHECK(covered > 1000 && bad == 0,
+    "slab: " << bad << " of " << covered << " pixels off by > 1% (worst " << worst << ")");
+  std::cout << "slab: " << covered << " pixels, worst relative error " << worst << "\n";
+}
+
+// 3. One cell in PerLayer mode: alpha_voxel where the ray crosses the whole cell.
+void TestPerLayerCell()
+{
+  vtkNew<vtkStructuredGrid> grid;
+  grid->SetDimensions(2, 2, 2);
+  vtkNew<vtkPoints> points;
+  vtkNew<vtkDoubleArray> scalars;
+  for (int k = 0; k < 2; ++k)
+    for (int j = 0; j < 2; ++j)
+      for (int i = 0; i < 2; ++i)
+      {
+        points->InsertNextPoint(0.2 + 0.6 * i, 0.2 + 0.6 * j, 0.3 * k + 0.1 * i * j);
+        scalars->InsertNextValue(1.0);
+      }
+  grid->SetPoints(points);
+  grid->GetPointData()->SetScalars(scalars);
+  vtkNew<vtkVolumeProperty> property;
+  vtkNew<vtkPiecewiseFunction> opacity;
+  opacity->AddPoint(0.0, 0.4);
+  opacity->AddPoint(2.0, 0.4);
+  property->SetScalarOpacity(opacity);
+  View view;
+  view.Size = 64;
+  view.Camera->SetPosition(0.5, 0.5, 3.0);
+  view.Camera->SetFocalPoint(0.5, 0.5, 0.0);
+  view.Camera->SetViewUp(0, 1, 0);
+  view.Camera->ParallelProjectionOn();
+  view.Camera->SetParallelScale(0.6);
+  view.Camera->SetClippingRange(0.5, 5.0);
+  vtkNew<vtkBezierVolumeMapper> mapper;
+  mapper->SetInputData(grid);
+  mapper->SetOpacityModeToPerLayer();
+  vtkNew<vtkFloatArray> rgba;
+  CHECK(Render(mapper, property, view, rgba), "cell: RenderImage failed");
+  int covered = 0, exact = 0;
+  for (int y = 0; y < view.Size; ++y)
+    for (int x = 0; x < view.Size; ++x)
+    {
+      const double wx = 0.5 + (2.0 * (x + 0.5) / view.Size - 1.0) * 0.6;
+      const double wy = 0.5 + (2.0 * (y + 0.5) / view.Size - 1.0) * 0.6;
+      if (wx < 0.25 || wx > 0.75 || wy < 0.25 || wy > 0.75)
+        continue;
+      ++covered;
+      exact += std::fabs(rgba->GetComponent(y * view.Size + x, 3) - 0.4) < 1e-4;
+    }
+  CHECK(covered > 100 && exact == covered,
+    "PerLayer: " << exact << " of " << covered << " pixels at alpha_voxel 0.4");
+}
+
+// 4. Bad input.
+void TestBadInput()
+{
+  vtkNew<MessageCounter> counter;
+  auto property = HueRampProperty(0.0, 1.0, 0.5, 1.0);
+  View view;
+  view.Size = 16;
+  view.Camera->SetPosition(0, 0, 5);
+  vtkNew<vtkFloatArray> rgba;
+  {
+    // No scalars.
+    vtkNew<vtkStructuredGrid> grid;
+    grid->SetDimensions(2, 2, 2);
+    vtkNew<vtkPoints> points;
+    for (int p = 0; p < 8; ++p)
+      points->InsertNextPoint(p & 1, (p >> 1) & 1, (p >> 2) & 1);
+    grid->SetPoints(points);
+    vtkNew<vtkBezierVolumeMapper> mapper;
+    mapper->AddObserver(vtkCommand::ErrorEvent, counter);
+    mapper->SetInputData(grid);
+    CHECK(!Render(mapper, property, view, rgba), "no scalars: rendered");
+    CHECK(counter->Errors == 1 && counter->Last.find("No scalars") != std::string::npos,
+      "no scalars: message '" << counter->Last << "'");
+    // Cell scalars only.
+    vtkNew<vtkDoubleArray> cellScalars;
+    cellScalars->InsertNextValue(1.0);
+    grid->GetCellData()->SetScalars(cellScalars);
+    mapper->SetScalarModeToUseCellData();
+    CHECK(!Render(mapper, property, view, rgba), "cell scalars: rendered");
+    CHECK(counter->Errors == 2 && counter->Last.find("Cell scalars") != std::string::npos,
+      "cell scalars: message '" << counter->Last << "'");
+  }
+  {
+    // A 2-D grid (one layer of points).
+    vtkNew<vtkStructuredGrid> grid;
+    grid->SetDimensions(3, 3, 1);
+    vtkNew<vtkPoints> points;
+    vtkNew<vtkDoubleArray> s;
+    for (int p = 0; p < 9; ++p)
+    {
+      points->InsertNextPoint(p % 3, p / 3, 0);
+      s->InsertNextValue(p);
+    }
+    grid->SetPoints(points);
+    grid->GetPointData()->SetScalars(s);
+    vtkNew<vtkBezierVolumeMapper> mapper;
+    mapper->AddObserver(vtkCommand::ErrorEvent, counter);
+    mapper->SetInputData(grid);
+    const int before = counter->Errors;
+    CHECK(!Render(mapper, property, view, rgba), "2-D grid: rendered");
+    CHECK(counter->Errors == before + 1, "2-D grid: no error message");
+  }
+  {
+    // Mixed cells: one hexahedron and one tetrahedron; NaN scalars on a third (hexahedron).
+    vtkNew<vtkUnstructuredGrid> ug;
+    vtkNew<vtkPoints> points;
+    vtkNew<vtkDoubleArray> s;
+    for (int p = 0; p < 8; ++p)
+    {
+      points->InsertNextPoint(p & 1, (p >> 1) & 1, (p >> 2) & 1);
+      s->InsertNextValue(0.5);
+    }
+    for (int p = 0; p < 8; ++p)
+    {
+      points->InsertNextPoint(3 + (p & 1), (p >> 1) & 1, (p >> 2) & 1);
+      s->InsertNextValue(p == 3 ? std::nan("") : 0.5);
+    }
+    ug->SetPoints(points);
+    ug->GetPointData()->SetScalars(s);
+    const vtkIdType hex[8] = { 0, 1, 3, 2, 4, 5, 7, 6 };
+    const vtkIdType hex2[8] = { 8, 9, 11, 10, 12, 13, 15, 14 };
+    const vtkIdType tet[4] = { 0, 1, 2, 4 };
+    ug->InsertNextCell(VTK_HEXAHEDRON, 8, hex);
+    ug->InsertNextCell(VTK_TETRA, 4, tet);
+    ug->InsertNextCell(VTK_HEXAHEDRON, 8, hex2);
+    vtkNew<vtkBezierVolumeMapper> mapper;
+    mapper->AddObserver(vtkCommand::WarningEvent, counter);
+    mapper->SetInputData(ug);
+    view.Camera->SetPosition(0.5, 0.5, 5);
+    view.Camera->SetFocalPoint(0.5, 0.5, 0);
+    CHECK(Render(mapper, property, view, rgba), "mixed cells: not rendered");
+    CHECK(counter->Warnings == 2 && mapper->GetNumberOfCellsRendered() == 1,
+      "mixed cells: " << counter->Warnings << " warnings, " << mapper->GetNumberOfCellsRendered()
+                      << " cells rendered (last warning '" << counter->LastWarning << "')");
+    // The input is not modified.
+    CHECK(ug->GetNumberOfCells() == 3 && std::isnan(s->GetValue(11)), "input modified");
+  }
+}
+} // namespace
+
+int TestBezierVolumeMapperNumbers(int, char*[])
+{
+  TestStructuredEqualsBezier();
+  TestSlab();
+  TestPerLayerCell();
+  TestBadInput();
+  return Failures == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+}

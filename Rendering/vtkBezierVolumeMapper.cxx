@@ -1,0 +1,944 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vtkBezierVolumeMapper.h"
+
+#include "vtkBezierVolumeGridNodes.h"
+#include "vtkBezierVolumeThreads.h"
+
+#include "vtkCamera.h"
+#include "vtkCellData.h"
+#include "vtkCellType.h"
+#include "vtkColorTransferFunction.h"
+#include "vtkCommand.h"
+#include "vtkDataArray.h"
+#include "vtkDoubleArray.h"
+#include "vtkFloatArray.h"
+#include "vtkHigherOrderHexahedron.h"
+#include "vtkInformation.h"
+#include "vtkMatrix4x4.h"
+#include "vtkNew.h"
+#include "vtkObjectFactory.h"
+#include "vtkPiecewiseFunction.h"
+#include "vtkPointData.h"
+#include "vtkPoints.h"
+#include "vtkRayCastImageDisplayHelper.h"
+#include "vtkRenderWindow.h"
+#include "vtkRenderer.h"
+#include "vtkSMPThreadLocal.h"
+#include "vtkSMPTools.h"
+#include "vtkStructuredGrid.h"
+#include "vtkTimerLog.h"
+#include "vtkUnstructuredGrid.h"
+#include "vtkVolume.h"
+#include "vtkVolumeProperty.h"
+
+#include "bvBernstein.h"
+#include "bvCellRenderer.h"
+#include "bvOpacity.h"
+#include "bvVisibility.h"
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cmath>
+#include <numeric>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+vtkStandardNewMacro(vtkBezierVolumeMapper);
+
+namespace
+{
+glm::dmat4 ToGlm(vtkMatrix4x4* m)
+{
+  glm::dmat4 g(1.0);
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c)
+      g[c][r] = m->GetElement(r, c);
+  return g;
+}
+
+// The faces of a VTK hexahedron by corner index, in the order -i, +i, -j, +j, -k, +k.
+const int HexFaces[6][4] = { { 0, 4, 7, 3 }, { 1, 2, 6, 5 }, { 0, 1, 5, 4 }, { 3, 7, 6, 2 },
+  { 0, 3, 2, 1 }, { 4, 5, 6, 7 } };
+
+struct FaceKey
+{
+  std::array<vtkIdType, 4> Ids;
+  bool operator==(const FaceKey& o) const { return this->Ids == o.Ids; }
+};
+struct FaceKeyHash
+{
+  size_t operator()(const FaceKey& k) const
+  {
+    size_t h = 1469598103934665603ull;
+    for (vtkIdType id : k.Ids)
+      h = (h ^ static_cast<size_t>(id)) * 1099511628211ull;
+    return h;
+  }
+};
+
+double Milliseconds(double t0)
+{
+  return 1000.0 * (vtkTimerLog::GetUniversalTime() - t0);
+}
+} // namespace
+
+//------------------------------------------------------------------------------
+// Input cache (rebuilt when the input, its scalars or the scalar selection change) and the
+// per-frame cell state: depth key, screen box, activity, face order.
+class vtkBezierVolumeMapper::vtkInternals
+{
+public:
+  // What the cache was built from.
+  vtkDataSet* Input = nullptr;
+  vtkMTimeType InputTime = 0;
+  vtkDataArray* Scalars = nullptr;
+  vtkMTimeType ScalarsTime = 0;
+  int Component = -2; // -1 magnitude
+  bool Valid = false;
+
+  bool Structured = false;
+  double Range[2] = { 0.0, 1.0 };
+  int SmallestCellCount = 1;
+
+  // Structured input.
+  vtkBezierVolumeGridNodes Nodes;
+  int Cells[3] = { 0, 0, 0 };
+
+  // Unstructured input: renderable cells, their degrees, face neighbours (-1: none).
+  vtkUnstructuredGrid* Grid = nullptr;
+  std::vector<vtkIdType> CellIds;
+  std::vector<std::array<uint8_t, 3>> Degrees;
+  std::vector<vtkIdType> Neighbours; // 6 per renderable cell
+  std::vector<double> PointScalars;
+  vtkIdType UnsupportedCells = 0;
+
+  // Per frame.
+  bv::Frame Frame;
+  std::vector<unsigned char> Image;
+  std::vector<float> Key;
+  std::vector<bv::PixelRect> Box;
+  std::vector<uint8_t> Active, Front, Behind;
+  std::vector<int64_t> Order;
+
+  vtkIdType NumberOfCells() const
+  {
+    return this->Structured
+      ? static_cast<vtkIdType>(this->Cells[0]) * this->Cells[1] * this->Cells[2]
+      : static_cast<vtkIdType>(this->CellIds.size());
+  }
+
+  /// 64 control points (x, y, z, scalar) of renderable cell c. False when the cell is skipped.
+  bool ControlPoints(vtkIdType c, bool trilinear, double beta, bool limit, double* out,
+    std::vector<double>& scratch) const
+  {
+    if (this->Structured)
+    {
+      const int ci = static_cast<int>(c % this->Cells[0]);
+      const int cj = static_cast<int>((c / this->Cells[0]) % this->Cells[1]);
+      const int ck =
+        static_cast<int>(c / (static_cast<vtkIdType>(this->Cells[0]) * this->Cells[1]));
+      if (!this->Nodes.IsCellEmitted(ci, cj, ck))
+        return false;
+      if (trilinear)
+      {
+        double corners[8 * 4];
+        for (int k = 0; k < 2; ++k)
+          for (int j = 0; j < 2; ++j)
+            for (int i = 0; i < 2; ++i)
+            {
+              const double* n = this->Nodes.GetNode(ci + i, cj + j, ck + k);
+              std::copy(n, n + 4, corners + 4 * (i + 2 * j + 4 * k));
+            }
+        bv::TrilinearToCubic(corners, 4, out);
+        return true;
+      }
+      const uint8_t limitChannel[4] = { 0, 0, 0, static_cast<uint8_t>(limit ? 1 : 0) };
+      return this->Nodes.CellControlPoints(ci, cj, ck, beta, limitChannel, out, scratch);
+    }
+    const vtkIdType id = this->CellIds[c];
+    const vtkIdType* pts = nullptr;
+    vtkIdType npts = 0;
+    this->Grid->GetCellPoints(id, npts, pts);
+    const std::array<uint8_t, 3>& d = this->Degrees[c];
+    const int order[3] = { d[0], d[1], d[2] };
+    scratch.resize(static_cast<size_t>(d[0] + 1) * (d[1] + 1) * (d[2] + 1) * 4);
+    vtkPoints* points = this->Grid->GetPoints();
+    for (int k = 0; k <= d[2]; ++k)
+      for (int j = 0; j <= d[1]; ++j)
+        for (int i = 0; i <= d[0]; ++i)
+        {
+          const int local = vtkHigherOrderHexahedron::PointIndexFromIJK(i, j, k, order);
+          const vtkIdType pid = pts[local];
+          double* o = &scratch[4 * (i + (d[0] + 1) * (j + static_cast<size_t>(d[1] + 1) * k))];
+          points->GetPoint(pid, o);
+          o[3] = this->PointScalars[pid];
+        }
+    bv::ElevateSolidToCubic(scratch.data(), order, 4, out);
+    return true;
+  }
+};
+
+//------------------------------------------------------------------------------
+vtkBezierVolumeMapper::vtkBezierVolumeMapper()
+  : Internals(new vtkInternals)
+{
+  this->ImageDisplayHelper = vtkRayCastImageDisplayHelper::New();
+  this->ImageDisplayHelper->PreMultipliedColorsOn();
+  this->Timer = vtkTimerLog::New();
+}
+
+//------------------------------------------------------------------------------
+vtkBezierVolumeMapper::~vtkBezierVolumeMapper()
+{
+  if (this->ImageDisplayHelper)
+  {
+    this->ImageDisplayHelper->Delete();
+  }
+  this->Timer->Delete();
+}
+
+//------------------------------------------------------------------------------
+int vtkBezierVolumeMapper::FillInputPortInformation(int vtkNotUsed(port), vtkInformation* info)
+{
+  info->Remove(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE());
+  info->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkStructuredGrid");
+  info->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkUnstructuredGrid");
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+void vtkBezierVolumeMapper::SetInputData(vtkDataSet* input)
+{
+  this->SetInputDataInternal(0, input);
+}
+
+//------------------------------------------------------------------------------
+void vtkBezierVolumeMapper::ReleaseGraphicsResources(vtkWindow* win)
+{
+  if (this->ImageDisplayHelper)
+  {
+    this->ImageDisplayHelper->ReleaseGraphicsResources(win);
+  }
+}
+
+//------------------------------------------------------------------------------
+bool vtkBezierVolumeMapper::PrepareInput()
+{
+  vtkInternals& in = *this->Internals;
+  vtkDataSet* input = this->GetDataSetInput();
+  if (!input)
+  {
+    vtkErrorMacro("No input.");
+    in.Valid = false;
+    return false;
+  }
+  int cellFlag = 0;
+  vtkDataArray* scalars = vtkAbstractMapper::GetScalars(
+    input, this->ScalarMode, this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
+  if (!scalars)
+  {
+    vtkErrorMacro("No scalars to render: the input has no point scalars"
+      << (this->ArrayName && *this->ArrayName ? std::string(" named ") + this->ArrayName : "")
+      << ".");
+    in.Valid = false;
+    return false;
+  }
+  if (cellFlag)
+  {
+    vtkErrorMacro("Cell scalars are not supported: select a point data array ("
+      << (scalars->GetName() ? scalars->GetName() : "unnamed") << " is cell data).");
+    in.Valid = false;
+    return false;
+  }
+  const int ncomp = scalars->GetNumberOfComponents();
+  const int component = ncomp == 1
+    ? 0
+    : (this->VectorMode == MAGNITUDE ? -1 : std::min(this->VectorComponent, ncomp - 1));
+  if (in.Valid && in.Input == input && in.InputTime == input->GetMTime() && in.Scalars == scalars &&
+    in.ScalarsTime == scalars->GetMTime() && in.Component == component)
+  {
+    return true;
+  }
+  in.Valid = false;
+  in.Input = input;
+  in.InputTime = input->GetMTime();
+  in.Scalars = scalars;
+  in.ScalarsTime = scalars->GetMTime();
+  in.Component = component;
+  in.Grid = nullptr;
+  in.CellIds.clear();
+  in.Degrees.clear();
+  in.Neighbours.clear();
+  in.PointScalars.clear();
+  in.UnsupportedCells = 0;
+
+  // One scalar value per point: the component or the magnitude; non-finite values stay so
+  // (their nodes or cells are skipped).
+  const vtkIdType np = input->GetNumberOfPoints();
+  vtkNew<vtkDoubleArray> values;
+  values->SetName("BezierVolumeScalars");
+  values->SetNumberOfValues(np);
+  std::vector<double> tuple(static_cast<size_t>(ncomp));
+  double lo = VTK_DOUBLE_MAX, hi = -VTK_DOUBLE_MAX;
+  for (vtkIdType p = 0; p < np; ++p)
+  {
+    double v;
+    if (component >= 0)
+    {
+      v = scalars->GetComponent(p, component);
+    }
+    else
+    {
+      scalars->GetTuple(p, tuple.data());
+      double s = 0.0;
+      for (double t : tuple)
+        s += t * t;
+      v = std::sqrt(s);
+    }
+    values->SetValue(p, v);
+    if (std::isfinite(v))
+    {
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  }
+  if (!(lo <= hi))
+  {
+    vtkErrorMacro(
+      "The scalars " << (scalars->GetName() ? scalars->GetName() : "") << " have no finite value.");
+    return false;
+  }
+  in.Range[0] = lo;
+  in.Range[1] = hi;
+
+  if (auto sg = vtkStructuredGrid::SafeDownCast(input))
+  {
+    in.Structured = true;
+    std::vector<vtkDataArray*> arrays{ values.Get() };
+    if (!in.Nodes.Initialize(sg, arrays, this))
+    {
+      return false;
+    }
+    const int* dims = in.Nodes.GetDimensions();
+    for (int a = 0; a < 3; ++a)
+      in.Cells[a] = dims[a] - 1;
+    in.SmallestCellCount = std::min({ in.Cells[0], in.Cells[1], in.Cells[2] });
+    if (in.Nodes.GetNumberOfSkippedCells() > 0)
+    {
+      vtkWarningMacro(<< in.Nodes.GetNumberOfSkippedCells()
+                      << " cells skipped (blanked, ghost, or with a non-finite corner).");
+    }
+  }
+  else if (auto ug = vtkUnstructuredGrid::SafeDownCast(input))
+  {
+    in.Structured = false;
+    in.Grid = ug;
+    if (!ug->GetPoints() || ug->GetNumberOfCells() == 0)
+    {
+      vtkErrorMacro("The unstructured grid has no cells.");
+      return false;
+    }
+    in.PointScalars.assign(values->GetPointer(0), values->GetPointer(0) + np);
+    vtkDataArray* degrees = ug->GetCellData()->GetHigherOrderDegrees();
+    const vtkIdType nc = ug->GetNumberOfCells();
+    vtkIdType badDegrees = 0;
+    for (vtkIdType c = 0; c < nc; ++c)
+    {
+      const int type = ug->GetCellType(c);
+      const vtkIdType* pts = nullptr;
+      vtkIdType npts = 0;
+      ug->GetCellPoints(c, npts, pts);
+      std::array<uint8_t, 3> d{ 1, 1, 1 };
+      if (type == VTK_HEXAHEDRON)
+      {
+        if (npts != 8)
+        {
+          ++badDegrees;
+          continue;
+        }
+      }
+      else if (type == VTK_BEZIER_HEXAHEDRON)
+      {
+        int o[3];
+        if (degrees && degrees->GetNumberOfComponents() >= 3)
+        {
+          double t[3];
+          degrees->GetTuple(c, t);
+          for (int a = 0; a < 3; ++a)
+            o[a] = static_cast<int>(t[a]);
+        }
+        else
+        {
+          const int n = static_cast<int>(std::lround(std::cbrt(static_cast<double>(npts)))) - 1;
+          o[0] = o[1] = o[2] = n;
+        }
+        bool ok = true;
+        for (int a = 0; a < 3; ++a)
+          ok = ok && o[a] >= 1 && o[a] <= 3;
+        if (!ok || static_cast<vtkIdType>(o[0] + 1) * (o[1] + 1) * (o[2] + 1) != npts)
+        {
+          ++badDegrees;
+          continue;
+        }
+        d = { static_cast<uint8_t>(o[0]), static_cast<uint8_t>(o[1]), static_cast<uint8_t>(o[2]) };
+      }
+      else
+      {
+        ++in.UnsupportedCells;
+        continue;
+      }
+      bool finite = true;
+      for (vtkIdType i = 0; i < npts && finite; ++i)
+      {
+        double x[3];
+        ug->GetPoints()->GetPoint(pts[i], x);
+        finite = std::isfinite(x[0]) && std::isfinite(x[1]) && std::isfinite(x[2]) &&
+          std::isfinite(in.PointScalars[pts[i]]);
+      }
+      if (!finite)
+      {
+        ++badDegrees;
+        continue;
+      }
+      in.CellIds.push_back(c);
+      in.Degrees.push_back(d);
+    }
+    if (in.UnsupportedCells > 0)
+    {
+      vtkWarningMacro(<< in.UnsupportedCells
+                      << " cells skipped: only VTK_BEZIER_HEXAHEDRON and VTK_HEXAHEDRON cells "
+                         "are rendered.");
+    }
+    if (badDegrees > 0)
+    {
+      vtkWarningMacro(<< badDegrees
+                      << " hexahedra skipped: degrees outside 1..3 or not matching their point "
+                         "count, or non-finite points or scalars.");
+    }
+    if (in.CellIds.empty())
+    {
+      vtkErrorMacro("No renderable cell (VTK_BEZIER_HEXAHEDRON or VTK_HEXAHEDRON) in the input.");
+      return false;
+    }
+    // Face adjacency through the corner points.
+    const vtkIdType n = static_cast<vtkIdType>(in.CellIds.size());
+    in.Neighbours.assign(static_cast<size_t>(6 * n), -1);
+    std::unordered_map<FaceKey, vtkIdType, FaceKeyHash> open;
+    open.reserve(static_cast<size_t>(3 * n));
+    for (vtkIdType c = 0; c < n; ++c)
+    {
+      const vtkIdType* pts = nullptr;
+      vtkIdType npts = 0;
+      ug->GetCellPoints(in.CellIds[c], npts, pts);
+      for (int f = 0; f < 6; ++f)
+      {
+        FaceKey key;
+        for (int v = 0; v < 4; ++v)
+          key.Ids[v] = pts[HexFaces[f][v]];
+        std::sort(key.Ids.begin(), key.Ids.end());
+        auto it = open.find(key);
+        if (it == open.end())
+        {
+          open.emplace(key, 6 * c + f);
+        }
+        else
+        {
+          const vtkIdType other = it->second;
+          in.Neighbours[6 * c + f] = other / 6;
+          in.Neighbours[other] = c;
+          open.erase(it);
+        }
+      }
+    }
+    in.SmallestCellCount =
+      std::max(1, static_cast<int>(std::lround(std::cbrt(static_cast<double>(n)))));
+  }
+  else
+  {
+    vtkErrorMacro("Input of type " << input->GetClassName()
+                                   << " is not supported: use a vtkStructuredGrid or a "
+                                      "vtkUnstructuredGrid of (Bezier) hexahedra.");
+    return false;
+  }
+  in.Valid = true;
+  return true;
+}
+
+//------------------------------------------------------------------------------
+bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWindow* abortWindow)
+{
+  vtkInternals& in = *this->Internals;
+  bv::Frame& frame = in.Frame;
+  const double t0 = vtkTimerLog::GetUniversalTime();
+  this->NumberOfCellsRendered = this->NumberOfCellsCulled = this->NumberOfCellsSkipped = 0;
+  this->NumberOfSamples = this->NumberOfSegmentsComposited = this->NumberOfRedundantSamples = 0;
+  this->NumberOfCellsInCycles = 0;
+  this->SetupTime = this->SortTime = this->CompositeTime = 0.0;
+  this->UpdateProgress(0.0);
+  if (!property)
+  {
+    vtkErrorMacro("No volume property.");
+    return false;
+  }
+  if (!this->PrepareInput())
+  {
+    return false;
+  }
+
+  // Transfer function table over the scalar range, widened for Catmull-Rom overshoot.
+  const double width = in.Range[1] > in.Range[0] ? in.Range[1] - in.Range[0] : 1.0;
+  const double lo = in.Range[0] - 0.25 * width, hi = in.Range[1] + 0.25 * width;
+  bv::TransferFunctionTable table;
+  {
+    const int n = 1024;
+    std::vector<float> rgb(3 * n), alpha(n);
+    if (property->GetColorChannels(0) == 3 && property->GetRGBTransferFunction(0))
+    {
+      property->GetRGBTransferFunction(0)->GetTable(lo, hi, n, rgb.data());
+    }
+    else if (property->GetGrayTransferFunction(0))
+    {
+      std::vector<float> gray(n);
+      property->GetGrayTransferFunction(0)->GetTable(lo, hi, n, gray.data());
+      for (int i = 0; i < n; ++i)
+        rgb[3 * i] = rgb[3 * i + 1] = rgb[3 * i + 2] = gray[i];
+    }
+    else
+    {
+      std::fill(rgb.begin(), rgb.end(), 1.f);
+    }
+    if (property->GetScalarOpacity(0))
+    {
+      property->GetScalarOpacity(0)->GetTable(lo, hi, n, alpha.data());
+    }
+    int i = 0;
+    table.Build(n, lo, hi,
+      [&](double, float c[4])
+      {
+        c[0] = rgb[3 * i];
+        c[1] = rgb[3 * i + 1];
+        c[2] = rgb[3 * i + 2];
+        c[3] = alpha[i];
+        ++i;
+      });
+  }
+  bv::RenderSettings settings;
+  settings.Opacity = this->OpacityMode == PHYSICAL
+    ? bv::OpacityMode::Physical
+    : (this->OpacityMode == PER_LAYER ? bv::OpacityMode::PerLayer : bv::OpacityMode::None);
+  settings.UnitDistance = std::max(property->GetScalarOpacityUnitDistance(0), 1e-12);
+  settings.StepScale = this->StepScale;
+  settings.MaxSteps = this->MaximumStepsPerAxis;
+  settings.Thickness =
+    this->UseThicknessCorrection ? bv::NonLinearThickness(this->Gamma, in.SmallestCellCount) : 1.0;
+  settings.SheetsPerDataRange = 32.0 * width / (hi - lo);
+
+  const bool trilinear = in.Structured && this->InterpolationMode == TRILINEAR;
+  const double beta = this->Tension;
+  const bool limit = this->UseMonotoneLimiter != 0;
+  const vtkIdType ncells = in.NumberOfCells();
+  std::atomic<bool> aborted(false);
+  bool ok = true;
+
+  vtkBezierVolumeThreads::Run(this->NumberOfThreads,
+    [&]()
+    {
+      // Per cell: active, depth key, screen box.
+      in.Key.assign(static_cast<size_t>(ncells), 0.f);
+      in.Box.assign(static_cast<size_t>(ncells), bv::PixelRect{});
+      in.Active.assign(static_cast<size_t>(ncells), 0);
+      vtkSMPThreadLocal<std::vector<double>> scratch;
+      vtkSMPTools::For(0, ncells,
+        [&](vtkIdType begin, vtkIdType end)
+        {
+          std::vector<double>& s = scratch.Local();
+          double ctrl[256];
+          for (vtkIdType c = begin; c < end; ++c)
+          {
+            double minDepth = 0.0;
+            if (in.ControlPoints(c, trilinear, beta, limit, ctrl, s) &&
+              bv::CellRenderer::CellBounds(ctrl, frame, frame.Bounds(), in.Box[c], minDepth))
+            {
+              in.Active[c] = 1;
+              in.Key[c] = static_cast<float>(minDepth);
+            }
+          }
+        });
+      vtkIdType inactive = 0;
+      for (uint8_t a : in.Active)
+        inactive += a ? 0 : 1;
+      this->NumberOfCellsSkipped = inactive;
+      this->SetupTime = Milliseconds(t0);
+      this->UpdateProgress(0.1);
+
+      // Visibility order.
+      const double t1 = vtkTimerLog::GetUniversalTime();
+      if (this->SortMode == SORT_MIN_Z)
+      {
+        in.Order = bv::MinZOrder(in.Key);
+        in.Order.erase(std::remove_if(in.Order.begin(), in.Order.end(),
+                         [&](int64_t c) { return !in.Active[c]; }),
+          in.Order.end());
+      }
+      else
+      {
+        const glm::dmat4 inv = glm::inverse(frame.WorldToView);
+        bv::ViewPoint view;
+        view.Parallel = frame.Parallel;
+        view.Eye = glm::dvec3(inv * glm::dvec4(0, 0, 0, 1));
+        view.TowardViewer = glm::normalize(glm::dvec3(inv * glm::dvec4(0, 0, 1, 0)));
+        if (in.Structured)
+        {
+          const int* dims = in.Nodes.GetDimensions();
+          bv::StructuredFaceOrder(
+            dims,
+            [&](int i, int j, int k)
+            {
+              const double* n = in.Nodes.GetNode(i, j, k);
+              return glm::dvec3(n[0], n[1], n[2]);
+            },
+            view, in.Front, in.Behind);
+          const int cells[3] = { in.Cells[0], in.Cells[1], in.Cells[2] };
+          this->NumberOfCellsInCycles = bv::TopologicalOrder(
+            ncells, in.Key, in.Front, in.Behind, in.Active,
+            [&](int64_t c, int f) { return bv::StructuredNeighbour(cells, c, f); }, in.Order);
+        }
+        else
+        {
+          in.Front.assign(static_cast<size_t>(ncells), 0);
+          in.Behind.assign(static_cast<size_t>(ncells), 0);
+          vtkPoints* points = in.Grid->GetPoints();
+          for (vtkIdType c = 0; c < ncells; ++c)
+          {
+            const vtkIdType* pts = nullptr;
+            vtkIdType npts = 0;
+            in.Grid->GetCellPoints(in.CellIds[c], npts, pts);
+            glm::dvec3 corner[8], centre(0.0);
+            for (int v = 0; v < 8; ++v)
+            {
+              double x[3];
+              points->GetPoint(pts[v], x);
+              corner[v] = glm::dvec3(x[0], x[1], x[2]);
+              centre += corner[v] / 8.0;
+            }
+            for (int f = 0; f < 6; ++f)
+            {
+              const vtkIdType m = in.Neighbours[6 * c + f];
+              if (m < c) // decided once per face, by the lower cell (and -1: boundary)
+                continue;
+              const glm::dvec3 p00 = corner[HexFaces[f][0]], p10 = corner[HexFaces[f][1]],
+                               p11 = corner[HexFaces[f][2]], p01 = corner[HexFaces[f][3]];
+              const glm::dvec3 along = 0.25 * (p00 + p10 + p11 + p01) - centre;
+              const double side = view.FaceSide(p00, p10, p11, p01, along);
+              int back = 0;
+              while (back < 6 && in.Neighbours[6 * m + back] != c)
+                ++back;
+              if (back == 6 || side == 0.0 || !std::isfinite(side))
+                continue;
+              if (side > 0.0) // the viewer is outside c through f: m is in front of c
+              {
+                in.Front[c] |= static_cast<uint8_t>(1u << f);
+                in.Behind[m] |= static_cast<uint8_t>(1u << back);
+              }
+              else
+              {
+                in.Behind[c] |= static_cast<uint8_t>(1u << f);
+                in.Front[m] |= static_cast<uint8_t>(1u << back);
+              }
+            }
+          }
+          this->NumberOfCellsInCycles = bv::TopologicalOrder(
+            ncells, in.Key, in.Front, in.Behind, in.Active,
+            [&](int64_t c, int f) { return static_cast<int64_t>(in.Neighbours[6 * c + f]); },
+            in.Order);
+        }
+      }
+      this->SortTime = Milliseconds(t1);
+      this->UpdateProgress(0.2);
+
+      // Compositing: screen bands (one per thread, split by the cells' row coverage), each
+      // visiting the cells in visibility order; chunks of the order between progress updates.
+      const double t2 = vtkTimerLog::GetUniversalTime();
+      const int threads = std::max(1, vtkSMPTools::GetEstimatedNumberOfThreads());
+      const int H = frame.Height;
+      int bands = std::max(1, std::min(threads, H / 8));
+      std::vector<int> cuts{ 0 };
+      if (bands > 1)
+      {
+        std::vector<double> rows(static_cast<size_t>(H) + 1, 0.0);
+        for (int64_t c : in.Order)
+        {
+          const bv::PixelRect& b = in.Box[c];
+          if (b.Empty())
+            continue;
+          const double w = b.X1 - b.X0;
+          rows[b.Y0] += w;
+          rows[b.Y1] -= w;
+        }
+        double total = 0.0, run = 0.0;
+        for (int y = 0; y < H; ++y)
+        {
+          run += rows[y];
+          rows[y] = run;
+          total += run;
+        }
+        double acc = 0.0;
+        for (int y = 0; y < H && static_cast<int>(cuts.size()) < bands; ++y)
+        {
+          acc += rows[y];
+          if (acc >= total * cuts.size() / bands && y + 1 > cuts.back())
+            cuts.push_back(y + 1);
+        }
+      }
+      cuts.push_back(H);
+      bands = static_cast<int>(cuts.size()) - 1;
+      std::vector<bv::CellRenderer> renderers(static_cast<size_t>(bands));
+      std::vector<bv::RenderStatistics> stats(static_cast<size_t>(bands));
+      std::vector<std::vector<double>> scratches(static_cast<size_t>(bands));
+      const size_t count = in.Order.size();
+      const size_t chunks = std::max<size_t>(1, std::min<size_t>(20, count / 64));
+      for (size_t chunk = 0; chunk < chunks && !aborted; ++chunk)
+      {
+        const size_t begin = count * chunk / chunks, end = count * (chunk + 1) / chunks;
+        vtkSMPTools::For(0, bands, 1,
+          [&](vtkIdType b0, vtkIdType b1)
+          {
+            double ctrl[256];
+            for (vtkIdType b = b0; b < b1; ++b)
+            {
+              const bv::PixelRect band{ 0, cuts[b], frame.Width, cuts[b + 1] };
+              for (size_t o = begin; o < end; ++o)
+              {
+                const int64_t c = in.Order[o];
+                if (in.Box[c].Intersect(band).Empty())
+                  continue;
+                if (!in.ControlPoints(c, trilinear, beta, limit, ctrl, scratches[b]))
+                  continue;
+                // A cell is counted (rendered or culled) by the first band it reaches only.
+                const long long cells = stats[b].Cells, culled = stats[b].Culled;
+                renderers[b].RenderCell(ctrl, table, settings, frame, band, stats[b]);
+                if (in.Box[c].Y0 < band.Y0)
+                {
+                  stats[b].Cells = cells;
+                  stats[b].Culled = culled;
+                }
+              }
+            }
+          });
+        this->UpdateProgress(0.2 + 0.8 * static_cast<double>(chunk + 1) / chunks);
+        if ((abortWindow && abortWindow->CheckAbortStatus()) || this->GetAbortExecute())
+        {
+          aborted = true;
+        }
+      }
+      bv::RenderStatistics total;
+      for (const auto& s : stats)
+        total.Add(s);
+      this->NumberOfCellsRendered = total.Cells;
+      this->NumberOfCellsCulled = total.Culled;
+      this->NumberOfSamples = total.Samples;
+      this->NumberOfSegmentsComposited = total.Composited;
+      this->NumberOfRedundantSamples = total.Redundant;
+      this->CompositeTime = Milliseconds(t2);
+    });
+  if (aborted)
+  {
+    ok = false;
+  }
+  return ok;
+}
+
+//------------------------------------------------------------------------------
+int vtkBezierVolumeMapper::RenderImage(vtkVolumeProperty* property, vtkMatrix4x4* worldToView,
+  vtkMatrix4x4* projection, int width, int height, vtkFloatArray* rgba, vtkFloatArray* depth,
+  vtkFloatArray* opaqueDepth)
+{
+  if (!worldToView || !projection || width < 1 || height < 1)
+  {
+    vtkErrorMacro("RenderImage needs both matrices and a positive image size.");
+    return 0;
+  }
+  bv::Frame& frame = this->Internals->Frame;
+  frame.Setup(width, height, ToGlm(worldToView), ToGlm(projection));
+  const size_t n = static_cast<size_t>(width) * height;
+  if (opaqueDepth)
+  {
+    if (opaqueDepth->GetNumberOfValues() != static_cast<vtkIdType>(n))
+    {
+      vtkErrorMacro("opaqueDepth must hold width * height values.");
+      return 0;
+    }
+    for (size_t i = 0; i < n; ++i)
+      frame.OpaqueDepth[i] = opaqueDepth->GetValue(static_cast<vtkIdType>(i));
+  }
+  this->InvokeEvent(vtkCommand::VolumeMapperRenderStartEvent, nullptr);
+  const bool ok = this->RenderFrame(property, nullptr);
+  this->InvokeEvent(vtkCommand::VolumeMapperRenderEndEvent, nullptr);
+  if (rgba)
+  {
+    rgba->SetNumberOfComponents(4);
+    rgba->SetNumberOfTuples(static_cast<vtkIdType>(n));
+    float* o = rgba->GetPointer(0);
+    for (size_t i = 0; i < n; ++i)
+    {
+      const bv::Pixel& p = frame.Color[i];
+      o[4 * i] = p.R;
+      o[4 * i + 1] = p.G;
+      o[4 * i + 2] = p.B;
+      o[4 * i + 3] = p.A;
+    }
+  }
+  if (depth)
+  {
+    depth->SetNumberOfComponents(1);
+    depth->SetNumberOfTuples(static_cast<vtkIdType>(n));
+    for (size_t i = 0; i < n; ++i)
+    {
+      const float d = frame.FrontDepth[i];
+      depth->SetValue(static_cast<vtkIdType>(i), std::isfinite(d) ? d : VTK_FLOAT_MAX);
+    }
+  }
+  this->UpdateProgress(1.0);
+  return ok ? 1 : 0;
+}
+
+//------------------------------------------------------------------------------
+void vtkBezierVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
+{
+  if (!ren || !vol || !ren->GetRenderWindow())
+  {
+    return;
+  }
+  this->InvokeEvent(vtkCommand::VolumeMapperRenderStartEvent, nullptr);
+  this->Timer->StartTimer();
+  const float oldDistance = this->ImageSampleDistance;
+  if (this->AutoAdjustSampleDistances && this->LastRenderTime > 0.0)
+  {
+    const double allocated = vol->GetAllocatedRenderTime();
+    if (allocated > 0.0)
+    {
+      float d =
+        static_cast<float>(this->ImageSampleDistance * std::sqrt(this->LastRenderTime / allocated));
+      d = std::min(std::max(d, this->MinimumImageSampleDistance), this->MaximumImageSampleDistance);
+      this->ImageSampleDistance = d;
+    }
+  }
+  int vw = 0, vh = 0, vx = 0, vy = 0;
+  ren->GetTiledSizeAndOrigin(&vw, &vh, &vx, &vy);
+  const int width = std::max(1, static_cast<int>(vw / this->ImageSampleDistance));
+  const int height = std::max(1, static_cast<int>(vh / this->ImageSampleDistance));
+
+  vtkCamera* cam = ren->GetActiveCamera();
+  vtkNew<vtkMatrix4x4> worldToView;
+  vtkMatrix4x4::Multiply4x4(cam->GetModelViewTransformMatrix(), vol->GetMatrix(), worldToView);
+  vtkMatrix4x4* proj = cam->GetProjectionTransformMatrix(ren->GetTiledAspectRatio(), -1, 1);
+  bv::Frame& frame = this->Internals->Frame;
+  frame.Setup(width, height, ToGlm(worldToView), ToGlm(proj));
+
+  // Opaque geometry already drawn: the z-buffer, as view depth at each image pixel's centre.
+  if (ren->GetNumberOfPropsRendered() > 0)
+  {
+    vtkNew<vtkFloatArray> z;
+    if (ren->GetRenderWindow()->GetZbufferData(vx, vy, vx + vw - 1, vy + vh - 1, z) &&
+      z->GetNumberOfValues() >= static_cast<vtkIdType>(vw) * vh)
+    {
+      const glm::dmat4 inv = glm::inverse(frame.ViewToClip);
+      const float* zb = z->GetPointer(0);
+      for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x)
+        {
+          const int sx = std::min(vw - 1, static_cast<int>((x + 0.5) * vw / width));
+          const int sy = std::min(vh - 1, static_cast<int>((y + 0.5) * vh / height));
+          const double zw = zb[static_cast<size_t>(sy) * vw + sx];
+          if (zw >= 1.0)
+            continue;
+          const glm::dvec4 p = inv *
+            glm::dvec4(
+              2.0 * (x + 0.5) / width - 1.0, 2.0 * (y + 0.5) / height - 1.0, 2.0 * zw - 1.0, 1.0);
+          frame.OpaqueDepth[static_cast<size_t>(y) * width + x] = static_cast<float>(-p.z / p.w);
+        }
+    }
+  }
+
+  const bool ok = this->RenderFrame(vol->GetProperty(), ren->GetRenderWindow());
+  if (ok && !ren->GetRenderWindow()->GetAbortRender())
+  {
+    const double t3 = vtkTimerLog::GetUniversalTime();
+    int memory[2] = { 32, 32 };
+    while (memory[0] < width)
+      memory[0] *= 2;
+    while (memory[1] < height)
+      memory[1] *= 2;
+    std::vector<unsigned char>& image = this->Internals->Image;
+    image.assign(static_cast<size_t>(memory[0]) * memory[1] * 4, 0);
+    auto byte = [](float v)
+    { return static_cast<unsigned char>(std::min(std::max(v, 0.f), 1.f) * 255.f + 0.5f); };
+    for (int y = 0; y < height; ++y)
+      for (int x = 0; x < width; ++x)
+      {
+        const bv::Pixel& p = frame.Color[static_cast<size_t>(y) * width + x];
+        unsigned char* o = &image[(static_cast<size_t>(y) * memory[0] + x) * 4];
+        o[0] = byte(p.R);
+        o[1] = byte(p.G);
+        o[2] = byte(p.B);
+        o[3] = byte(p.A);
+      }
+    int viewportSize[2] = { width, height };
+    int inUse[2] = { width, height };
+    int origin[2] = { 0, 0 };
+    // Drawn in front of everything: the depth test against opaque geometry is already done.
+    this->ImageDisplayHelper->RenderTexture(
+      vol, ren, memory, viewportSize, inUse, origin, 0.0001f, image.data());
+    this->DisplayTime = Milliseconds(t3);
+    this->Timer->StopTimer();
+    this->LastRenderTime = this->Timer->GetElapsedTime();
+  }
+  else
+  {
+    this->ImageSampleDistance = oldDistance;
+  }
+  this->InvokeEvent(vtkCommand::VolumeMapperRenderEndEvent, nullptr);
+  this->UpdateProgress(1.0);
+}
+
+//------------------------------------------------------------------------------
+void vtkBezierVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent
+     << "InterpolationMode: " << (this->InterpolationMode == TRICUBIC ? "Tricubic" : "Trilinear")
+     << "\n";
+  os << indent << "Tension: " << this->Tension << "\n";
+  os << indent << "UseMonotoneLimiter: " << this->UseMonotoneLimiter << "\n";
+  os << indent << "StepScale: " << this->StepScale << "\n";
+  os << indent << "MaximumStepsPerAxis: " << this->MaximumStepsPerAxis << "\n";
+  os << indent << "OpacityMode: "
+     << (this->OpacityMode == PHYSICAL ? "Physical"
+                                       : (this->OpacityMode == PER_LAYER ? "PerLayer" : "None"))
+     << "\n";
+  os << indent << "UseThicknessCorrection: " << this->UseThicknessCorrection << "\n";
+  os << indent << "Gamma: " << this->Gamma << "\n";
+  os << indent << "SortMode: " << (this->SortMode == SORT_MIN_Z ? "MinZ" : "Topological") << "\n";
+  os << indent << "VectorMode: " << (this->VectorMode == MAGNITUDE ? "Magnitude" : "Component")
+     << "\n";
+  os << indent << "VectorComponent: " << this->VectorComponent << "\n";
+  os << indent << "ImageSampleDistance: " << this->ImageSampleDistance << "\n";
+  os << indent << "MinimumImageSampleDistance: " << this->MinimumImageSampleDistance << "\n";
+  os << indent << "MaximumImageSampleDistance: " << this->MaximumImageSampleDistance << "\n";
+  os << indent << "AutoAdjustSampleDistances: " << this->AutoAdjustSampleDistances << "\n";
+  os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
+  os << indent << "Last render statistics:\n";
+  os << indent << "  CellsRendered: " << this->NumberOfCellsRendered << "\n";
+  os << indent << "  CellsCulled: " << this->NumberOfCellsCulled << "\n";
+  os << indent << "  CellsSkipped: " << this->NumberOfCellsSkipped << "\n";
+  os << indent << "  Samples: " << this->NumberOfSamples << "\n";
+  os << indent << "  SegmentsComposited: " << this->NumberOfSegmentsComposited << "\n";
+  os << indent << "  RedundantSamples: " << this->NumberOfRedundantSamples << "\n";
+  os << indent << "  CellsInCycles: " << this->NumberOfCellsInCycles << "\n";
+  os << indent << "  SetupTime (ms): " << this->SetupTime << "\n";
+  os << indent << "  SortTime (ms): " << this->SortTime << "\n";
+  os << indent << "  CompositeTime (ms): " << this->CompositeTime << "\n";
+  os << indent << "  DisplayTime (ms): " << this->DisplayTime << "\n";
+}

@@ -1,0 +1,316 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @class   vtkBezierVolumeMapper
+ * @brief   Analytic volume rendering of tricubic Bezier hexahedra and curvilinear grids by
+ *          sorted 3-D forward differencing and front-to-back compositing (Bethel 1993).
+ *
+ * Inputs (port 0):
+ * - a vtkUnstructuredGrid of VTK_BEZIER_HEXAHEDRON cells (degrees 1 to 3 per axis, from the
+ *   HigherOrderDegrees cell array or, without it, uniform degrees from the cell's point count)
+ *   and VTK_HEXAHEDRON cells, e.g. the output of vtkStructuredGridToBezierHexahedra; other cell
+ *   types are skipped with one warning that says how many; rational weights are ignored;
+ * - a vtkStructuredGrid directly: each cell's 64 control points are built on the fly with the
+ *   Catmull-Rom operator of tension Tension (or trilinearly), exactly as the filter builds them,
+ *   so memory stays linear in the input.
+ *
+ * The scalars are chosen as other VTK volume mappers do (ScalarMode, SelectScalarArray; point
+ * data only), one component or the magnitude (VectorMode, VectorComponent). Colour and opacity
+ * come from the vtkVolumeProperty (colour transfer function or grey, scalar opacity,
+ * ScalarOpacityUnitDistance) sampled into a table over the scalar range; shading and gradient
+ * opacity are not applied.
+ *
+ * Per cell (the window-free core, bvCellRenderer.h): orientation so that sheets face the
+ * viewer; step counts from the projected control polygons times StepScale; forward differences
+ * over sheets, rows and samples; watertight pixel-centre scan conversion of each sheet and of
+ * the cell's faces; the ray's path through the cell composited segment by segment with the
+ * opacity of OpacityMode:
+ * - PHYSICAL (default): 1 - (1 - a)^(ds/u), ds the segment's physical length, u the property's
+ *   ScalarOpacityUnitDistance (VTK's convention; fixes the paper's Figure 4 glow);
+ * - PER_LAYER: the paper's eq. 8 with n the cell's sheet count; with UseThicknessCorrection its
+ *   non-linear transfer function N = Gamma * ln(m), m the smallest cell count along i, j, k
+ *   (for unstructured input the cube root of the cell count);
+ * - NONE: the raw table opacity per segment.
+ *
+ * Cells are visited front to back (SortMode): SORT_TOPOLOGICAL (default) orders neighbours
+ * through shared faces for the current eye point (structured adjacency, or face adjacency of
+ * the unstructured cells' corner points), counts cells forced out of visibility cycles and
+ * orders those by depth; SORT_MIN_Z is the paper's sort by smallest depth.
+ *
+ * The volume is depth-tested against the opaque geometry already rendered (the z-buffer is
+ * read, samples behind it dropped), composited front to back in premultiplied float RGBA with
+ * early termination, and drawn through vtkRayCastImageDisplayHelper. The image is computed at
+ * the viewport size divided by ImageSampleDistance; AutoAdjustSampleDistances adapts it to the
+ * volume's AllocatedRenderTime as VTK's other software mappers do. Work runs on vtkSMPTools
+ * threads (screen bands, each composited in visibility order), reports progress and stops when
+ * the render window asks to abort.
+ *
+ * RenderImage() runs the same renderer without any window: camera matrices and a viewport in,
+ * float RGBA and depth out.
+ *
+ * @sa vtkStructuredGridToBezierHexahedra vtkUnstructuredGridVolumeZSweepMapper
+ */
+#ifndef vtkBezierVolumeMapper_h
+#define vtkBezierVolumeMapper_h
+
+#include "vtkAbstractVolumeMapper.h"
+#include "vtkBezierVolumeRenderingModule.h" // For export macro
+
+#include <memory> // For std::unique_ptr
+
+class vtkDataSet;
+class vtkFloatArray;
+class vtkMatrix4x4;
+class vtkRayCastImageDisplayHelper;
+class vtkRenderWindow;
+class vtkTimerLog;
+class vtkVolumeProperty;
+
+class VTKBEZIERVOLUMERENDERING_EXPORT vtkBezierVolumeMapper : public vtkAbstractVolumeMapper
+{
+public:
+  static vtkBezierVolumeMapper* New();
+  vtkTypeMacro(vtkBezierVolumeMapper, vtkAbstractVolumeMapper);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  enum InterpolationModes
+  {
+    TRICUBIC = 0,
+    TRILINEAR = 1
+  };
+  enum OpacityModes
+  {
+    PHYSICAL = 0,
+    PER_LAYER = 1,
+    NONE = 2
+  };
+  enum SortModes
+  {
+    SORT_MIN_Z = 0,
+    SORT_TOPOLOGICAL = 1
+  };
+  enum VectorModes
+  {
+    MAGNITUDE = 0,
+    COMPONENT = 1
+  };
+
+  ///@{
+  /**
+   * Structured input only: Catmull-Rom tricubic cells (TRICUBIC, default) or trilinear cells
+   * (TRILINEAR). Unstructured input is rendered with the degrees of its cells.
+   */
+  vtkSetClampMacro(InterpolationMode, int, TRICUBIC, TRILINEAR);
+  vtkGetMacro(InterpolationMode, int);
+  void SetInterpolationModeToTricubic() { this->SetInterpolationMode(TRICUBIC); }
+  void SetInterpolationModeToTrilinear() { this->SetInterpolationMode(TRILINEAR); }
+  ///@}
+
+  ///@{
+  /**
+   * Structured input only: Catmull-Rom tension beta, in [0, 2], default 1 (as the filter).
+   */
+  vtkSetClampMacro(Tension, double, 0.0, 2.0);
+  vtkGetMacro(Tension, double);
+  ///@}
+
+  ///@{
+  /**
+   * Structured input only: keep the data of each cell within its neighbours' range (monotone
+   * limiter, as the filter's UseMonotoneLimiter). Default off.
+   */
+  vtkSetMacro(UseMonotoneLimiter, vtkTypeBool);
+  vtkGetMacro(UseMonotoneLimiter, vtkTypeBool);
+  vtkBooleanMacro(UseMonotoneLimiter, vtkTypeBool);
+  ///@}
+
+  ///@{
+  /**
+   * The rendering throttle: steps per axis per pixel of projected control polygon, in
+   * [0.05, 8], default 1. Below 1 the sheets' micro-quads grow beyond a pixel (faster, coarser
+   * shape; never voids, the scan conversion is watertight); above 1 they shrink.
+   */
+  vtkSetClampMacro(StepScale, double, 0.05, 8.0);
+  vtkGetMacro(StepScale, double);
+  ///@}
+
+  ///@{
+  /**
+   * Steps per axis and cell at most, in [1, 1024], default 256 (bounds the work of cells that
+   * cover much of the screen).
+   */
+  vtkSetClampMacro(MaximumStepsPerAxis, int, 1, 1024);
+  vtkGetMacro(MaximumStepsPerAxis, int);
+  ///@}
+
+  ///@{
+  /**
+   * Opacity correction: PHYSICAL (default), PER_LAYER (the paper's eq. 8) or NONE.
+   */
+  vtkSetClampMacro(OpacityMode, int, PHYSICAL, NONE);
+  vtkGetMacro(OpacityMode, int);
+  void SetOpacityModeToPhysical() { this->SetOpacityMode(PHYSICAL); }
+  void SetOpacityModeToPerLayer() { this->SetOpacityMode(PER_LAYER); }
+  void SetOpacityModeToNone() { this->SetOpacityMode(NONE); }
+  ///@}
+
+  ///@{
+  /**
+   * PER_LAYER only: apply the paper's non-linear transfer function, thickness
+   * N = Gamma * ln(m). Default off.
+   */
+  vtkSetMacro(UseThicknessCorrection, vtkTypeBool);
+  vtkGetMacro(UseThicknessCorrection, vtkTypeBool);
+  vtkBooleanMacro(UseThicknessCorrection, vtkTypeBool);
+  ///@}
+
+  ///@{
+  /**
+   * Gamma of the non-linear transfer function, in [0.01, 100], default 1.
+   */
+  vtkSetClampMacro(Gamma, double, 0.01, 100.0);
+  vtkGetMacro(Gamma, double);
+  ///@}
+
+  ///@{
+  /**
+   * Visibility order: SORT_TOPOLOGICAL (default) or SORT_MIN_Z (the paper's).
+   */
+  vtkSetClampMacro(SortMode, int, SORT_MIN_Z, SORT_TOPOLOGICAL);
+  vtkGetMacro(SortMode, int);
+  void SetSortModeToMinZ() { this->SetSortMode(SORT_MIN_Z); }
+  void SetSortModeToTopological() { this->SetSortMode(SORT_TOPOLOGICAL); }
+  ///@}
+
+  ///@{
+  /**
+   * Multi-component scalars: MAGNITUDE (default) or one COMPONENT (VectorComponent, clamped to
+   * the array's components). Single-component arrays use their component.
+   */
+  vtkSetClampMacro(VectorMode, int, MAGNITUDE, COMPONENT);
+  vtkGetMacro(VectorMode, int);
+  vtkSetClampMacro(VectorComponent, int, 0, VTK_INT_MAX);
+  vtkGetMacro(VectorComponent, int);
+  ///@}
+
+  ///@{
+  /**
+   * Image sample distance (pixels of the viewport per image pixel), in [0.1, 100], default 1;
+   * its bounds when AutoAdjustSampleDistances is on (defaults 1 and 10).
+   */
+  vtkSetClampMacro(ImageSampleDistance, float, 0.1f, 100.0f);
+  vtkGetMacro(ImageSampleDistance, float);
+  vtkSetClampMacro(MinimumImageSampleDistance, float, 0.1f, 100.0f);
+  vtkGetMacro(MinimumImageSampleDistance, float);
+  vtkSetClampMacro(MaximumImageSampleDistance, float, 0.1f, 100.0f);
+  vtkGetMacro(MaximumImageSampleDistance, float);
+  vtkSetClampMacro(AutoAdjustSampleDistances, vtkTypeBool, 0, 1);
+  vtkGetMacro(AutoAdjustSampleDistances, vtkTypeBool);
+  vtkBooleanMacro(AutoAdjustSampleDistances, vtkTypeBool);
+  ///@}
+
+  ///@{
+  /**
+   * Threads to use, 0 (default) for all cores (vtkSMPTools), in [0, 256].
+   */
+  vtkSetClampMacro(NumberOfThreads, int, 0, 256);
+  vtkGetMacro(NumberOfThreads, int);
+  ///@}
+
+  ///@{
+  /**
+   * Render statistics of the last render: cells rendered, cells culled (off screen, hidden or
+   * behind saturated pixels), cells skipped (invalid, blanked, NaN, unsupported type),
+   * forward-difference samples evaluated, segments composited, redundant sheet hits skipped,
+   * cells forced out of visibility cycles, and milliseconds per phase (setup: input and
+   * tables; sort; composite; display).
+   */
+  vtkGetMacro(NumberOfCellsRendered, vtkIdType);
+  vtkGetMacro(NumberOfCellsCulled, vtkIdType);
+  vtkGetMacro(NumberOfCellsSkipped, vtkIdType);
+  vtkGetMacro(NumberOfSamples, vtkIdType);
+  vtkGetMacro(NumberOfSegmentsComposited, vtkIdType);
+  vtkGetMacro(NumberOfRedundantSamples, vtkIdType);
+  vtkGetMacro(NumberOfCellsInCycles, vtkIdType);
+  vtkGetMacro(SetupTime, double);
+  vtkGetMacro(SortTime, double);
+  vtkGetMacro(CompositeTime, double);
+  vtkGetMacro(DisplayTime, double);
+  ///@}
+
+  /**
+   * Sets the input: a vtkStructuredGrid or a vtkUnstructuredGrid of (Bezier) hexahedra.
+   */
+  void SetInputData(vtkDataSet* input);
+
+  /**
+   * Renders the volume into the renderer (called by vtkVolume).
+   */
+  void Render(vtkRenderer* ren, vtkVolume* vol) override;
+
+  /**
+   * Window-free rendering of the input with property: worldToView and projection (view to
+   * clip, OpenGL convention, z in [-1, 1]) as vtkCamera gives them, a width x height image.
+   * rgba receives width * height premultiplied RGBA tuples (rows bottom up), depth the view
+   * depth of the first composited segment (VTK_FLOAT_MAX where none). opaqueDepth, if given,
+   * holds per pixel the view depth of opaque geometry (samples behind it are dropped). Returns
+   * 0 on error (with a message), 1 otherwise.
+   */
+  int RenderImage(vtkVolumeProperty* property, vtkMatrix4x4* worldToView, vtkMatrix4x4* projection,
+    int width, int height, vtkFloatArray* rgba, vtkFloatArray* depth,
+    vtkFloatArray* opaqueDepth = nullptr);
+
+  void ReleaseGraphicsResources(vtkWindow*) override;
+
+protected:
+  vtkBezierVolumeMapper();
+  ~vtkBezierVolumeMapper() override;
+
+  int FillInputPortInformation(int port, vtkInformation* info) override;
+
+  int InterpolationMode = TRICUBIC;
+  double Tension = 1.0;
+  vtkTypeBool UseMonotoneLimiter = false;
+  double StepScale = 1.0;
+  int MaximumStepsPerAxis = 256;
+  int OpacityMode = PHYSICAL;
+  vtkTypeBool UseThicknessCorrection = false;
+  double Gamma = 1.0;
+  int SortMode = SORT_TOPOLOGICAL;
+  int VectorMode = MAGNITUDE;
+  int VectorComponent = 0;
+  float ImageSampleDistance = 1.0f;
+  float MinimumImageSampleDistance = 1.0f;
+  float MaximumImageSampleDistance = 10.0f;
+  vtkTypeBool AutoAdjustSampleDistances = true;
+  int NumberOfThreads = 0;
+
+  vtkIdType NumberOfCellsRendered = 0;
+  vtkIdType NumberOfCellsCulled = 0;
+  vtkIdType NumberOfCellsSkipped = 0;
+  vtkIdType NumberOfSamples = 0;
+  vtkIdType NumberOfSegmentsComposited = 0;
+  vtkIdType NumberOfRedundantSamples = 0;
+  vtkIdType NumberOfCellsInCycles = 0;
+  double SetupTime = 0.0;
+  double SortTime = 0.0;
+  double CompositeTime = 0.0;
+  double DisplayTime = 0.0;
+
+  vtkRayCastImageDisplayHelper* ImageDisplayHelper = nullptr;
+  vtkTimerLog* Timer = nullptr;
+  double LastRenderTime = 0.0;
+
+private:
+  vtkBezierVolumeMapper(const vtkBezierVolumeMapper&) = delete;
+  void operator=(const vtkBezierVolumeMapper&) = delete;
+
+  class vtkInternals;
+  std::unique_ptr<vtkInternals> Internals;
+
+  // Builds or keeps the input cache; false (after an error message) when nothing can render.
+  bool PrepareInput();
+  // Renders into the internal frame set up by the caller; false on error or abort.
+  bool RenderFrame(vtkVolumeProperty* property, vtkRenderWindow* abortWindow);
+};
+
+#endif
