@@ -476,6 +476,7 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
   this->NumberOfSamples = this->NumberOfSegmentsComposited = this->NumberOfRedundantSamples = 0;
   this->NumberOfCellsInCycles = 0;
   this->SetupTime = this->SortTime = this->CompositeTime = 0.0;
+  this->SetAbortExecute(0); // as executives do before each execution
   this->UpdateProgress(0.0);
   if (!property)
   {

@@ -27,6 +27,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <sstream>
 #include <string>
 
 namespace
@@ -258,6 +259,58 @@ void TestPerLayerCell()
     "PerLayer: " << exact << " of " << covered << " pixels at alpha_voxel 0.4");
 }
 
+// 5. Progress is reported, and an abort requested from a progress observer stops the render.
+class Aborter : public vtkCommand
+{
+public:
+  static Aborter* New() { return new Aborter; }
+  void Execute(vtkObject* caller, unsigned long, void* data) override
+  {
+    const double progress = *static_cast<double*>(data);
+    this->Monotone = this->Monotone && progress >= this->Last;
+    this->Last = progress;
+    ++this->Calls;
+    if (this->AbortAt >= 0.0 && progress >= this->AbortAt)
+      static_cast<vtkAlgorithm*>(caller)->SetAbortExecute(1);
+  }
+  double AbortAt = -1.0, Last = 0.0;
+  int Calls = 0;
+  bool Monotone = true;
+};
+
+void TestProgressAndAbort()
+{
+  vtkNew<vtkBezierVolumeSource> source;
+  source->SetShapeToWarpedGrid();
+  source->SetDimensions(12, 12, 12);
+  auto property = HueRampProperty(0.0, 1.0, 0.5, 0.3);
+  View view;
+  view.Size = 64;
+  view.Camera->SetPosition(2.5, -2.0, 3.0);
+  view.Camera->SetFocalPoint(0.5, 0.5, 0.5);
+  view.Camera->SetClippingRange(0.5, 10);
+  vtkNew<vtkBezierVolumeMapper> mapper;
+  mapper->SetInputConnection(source->GetOutputPort());
+  mapper->Update();
+  vtkNew<Aborter> progress;
+  mapper->AddObserver(vtkCommand::ProgressEvent, progress);
+  vtkNew<vtkFloatArray> rgba;
+  CHECK(Render(mapper, property, view, rgba), "progress: RenderImage failed");
+  CHECK(progress->Calls >= 5 && progress->Monotone && progress->Last == 1.0,
+    "progress: " << progress->Calls << " calls, last " << progress->Last);
+  const vtkIdType full = mapper->GetNumberOfCellsRendered();
+  vtkNew<Aborter> abort;
+  abort->AbortAt = 0.5;
+  mapper->AddObserver(vtkCommand::ProgressEvent, abort);
+  CHECK(!Render(mapper, property, view, rgba), "abort: RenderImage did not report the abort");
+  CHECK(mapper->GetNumberOfCellsRendered() < full,
+    "abort: " << mapper->GetNumberOfCellsRendered() << " of " << full << " cells rendered");
+  mapper->SetAbortExecute(0);
+  std::ostringstream os;
+  mapper->Print(os);
+  CHECK(os.str().find("CellsRendered") != std::string::npos, "PrintSelf lacks the statistics");
+}
+
 // 4. Bad input.
 void TestBadInput()
 {
@@ -354,5 +407,6 @@ int TestBezierVolumeMapperNumbers(int, char*[])
   TestSlab();
   TestPerLayerCell();
   TestBadInput();
+  TestProgressAndAbort();
   return Failures == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
 }
