@@ -10,6 +10,7 @@
 #include "vtkColorTransferFunction.h"
 #include "vtkCommand.h"
 #include "vtkDataArray.h"
+#include "vtkDataObject.h"
 #include "vtkDoubleArray.h"
 #include "vtkFloatArray.h"
 #include "vtkHigherOrderHexahedron.h"
@@ -235,8 +236,20 @@ bool vtkBezierVolumeMapper::PrepareInput()
     return false;
   }
   int cellFlag = 0;
-  vtkDataArray* scalars = vtkAbstractMapper::GetScalars(
-    input, this->ScalarMode, this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
+  vtkDataArray* scalars = nullptr;
+  vtkInformation* selected = this->GetInputArrayInformation(0);
+  if (selected && selected->Has(vtkDataObject::FIELD_NAME()))
+  {
+    // SetInputArrayToProcess(0, ...) takes precedence over ScalarMode / SelectScalarArray.
+    int association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
+    scalars = this->GetInputArrayToProcess(0, input, association);
+    cellFlag = association == vtkDataObject::FIELD_ASSOCIATION_CELLS ? 1 : 0;
+  }
+  else
+  {
+    scalars = vtkAbstractMapper::GetScalars(
+      input, this->ScalarMode, this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
+  }
   if (!scalars)
   {
     vtkErrorMacro("No scalars to render: the input has no point scalars"

@@ -13,11 +13,11 @@
  *   Catmull-Rom operator of tension Tension (or trilinearly), exactly as the filter builds them,
  *   so memory stays linear in the input.
  *
- * The scalars are chosen as other VTK volume mappers do (ScalarMode, SelectScalarArray; point
- * data only), one component or the magnitude (VectorMode, VectorComponent). Colour and opacity
- * come from the vtkVolumeProperty (colour transfer function or grey, scalar opacity,
- * ScalarOpacityUnitDistance) sampled into a table over the scalar range; shading and gradient
- * opacity are not applied.
+ * The scalars are chosen as other VTK volume mappers do (SetInputArrayToProcess(0, ...) if set,
+ * else ScalarMode and SelectScalarArray; point data only), one component or the magnitude
+ * (VectorMode, VectorComponent). Colour and opacity come from the vtkVolumeProperty (colour
+ * transfer function or grey, scalar opacity, ScalarOpacityUnitDistance) sampled into a table over
+ * the scalar range; shading and gradient opacity are not applied.
  *
  * Per cell (the window-free core, bvCellRenderer.h): orientation so that sheets face the
  * viewer; step counts from the projected control polygons times StepScale; forward differences
@@ -188,6 +188,8 @@ public:
    */
   vtkSetClampMacro(VectorMode, int, MAGNITUDE, COMPONENT);
   vtkGetMacro(VectorMode, int);
+  void SetVectorModeToMagnitude() { this->SetVectorMode(MAGNITUDE); }
+  void SetVectorModeToComponent() { this->SetVectorMode(COMPONENT); }
   vtkSetClampMacro(VectorComponent, int, 0, VTK_INT_MAX);
   vtkGetMacro(VectorComponent, int);
   ///@}

@@ -11,6 +11,7 @@
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
 #include "vtkCommand.h"
+#include "vtkDataObject.h"
 #include "vtkDoubleArray.h"
 #include "vtkFloatArray.h"
 #include "vtkMatrix4x4.h"
@@ -301,11 +302,26 @@ void TestProgressAndAbort()
   const vtkIdType full = mapper->GetNumberOfCellsRendered();
   vtkNew<Aborter> abort;
   abort->AbortAt = 0.5;
-  mapper->AddObserver(vtkCommand::ProgressEvent, abort);
+  const unsigned long tag = mapper->AddObserver(vtkCommand::ProgressEvent, abort);
   CHECK(!Render(mapper, property, view, rgba), "abort: RenderImage did not report the abort");
   CHECK(mapper->GetNumberOfCellsRendered() < full,
     "abort: " << mapper->GetNumberOfCellsRendered() << " of " << full << " cells rendered");
-  mapper->SetAbortExecute(0);
+  mapper->RemoveObserver(tag);
+  // SetInputArrayToProcess selects the scalars: the Velocity magnitude differs from Scalars.
+  vtkNew<vtkFloatArray> byDefault, byVelocity, byComponent;
+  CHECK(Render(mapper, property, view, byDefault), "default scalars");
+  mapper->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "Velocity");
+  CHECK(Render(mapper, property, view, byVelocity), "Velocity magnitude");
+  mapper->SetVectorModeToComponent();
+  mapper->SetVectorComponent(2);
+  CHECK(Render(mapper, property, view, byComponent), "Velocity z");
+  double d1 = 0.0, d2 = 0.0;
+  for (vtkIdType i = 0; i < byDefault->GetNumberOfValues(); ++i)
+  {
+    d1 += std::fabs(byDefault->GetValue(i) - byVelocity->GetValue(i));
+    d2 += std::fabs(byVelocity->GetValue(i) - byComponent->GetValue(i));
+  }
+  CHECK(d1 > 1.0 && d2 > 1.0, "array selection has no effect: " << d1 << ", " << d2);
   std::ostringstream os;
   mapper->Print(os);
   CHECK(os.str().find("CellsRendered") != std::string::npos, "PrintSelf lacks the statistics");

@@ -73,6 +73,21 @@ int TestBezierVolumeMapperSphere(int argc, char* argv[])
     ++failures;
   }
   const int retVal = vtkRegressionTestImage(win);
+  // Interactive renders: a tiny allocated render time coarsens the image sample distance
+  // (AutoAdjustSampleDistances, on by default), a still render restores full resolution.
+  win->SetDesiredUpdateRate(1000.0);
+  win->Render();
+  win->Render();
+  const float interactive = mapper->GetImageSampleDistance();
+  win->SetDesiredUpdateRate(0.0001);
+  win->Render();
+  win->Render();
+  if (!(interactive > 1.5f) || mapper->GetImageSampleDistance() != 1.0f)
+  {
+    std::cerr << "AutoAdjustSampleDistances: interactive " << interactive << ", still "
+              << mapper->GetImageSampleDistance() << "\n";
+    ++failures;
+  }
   if (retVal == vtkRegressionTester::DO_INTERACTOR)
   {
     iren->Start();
