@@ -4,6 +4,8 @@
 #include "vtkCellData.h"
 #include "vtkDataArray.h"
 #include "vtkDataSetAttributes.h"
+#include "vtkDoubleArray.h"
+#include "vtkFloatArray.h"
 #include "vtkObject.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
@@ -25,6 +27,40 @@ vtkIdType vtkBezierVolumeGridNodes::GetNumberOfCells() const
 //------------------------------------------------------------------------------
 bool vtkBezierVolumeGridNodes::Initialize(
   vtkStructuredGrid* grid, const std::vector<vtkDataArray*>& arrays, vtkObject* reporter)
+{
+  if (!this->CheckGrid(grid, reporter))
+  {
+    return false;
+  }
+  const vtkIdType nPoints = grid->GetNumberOfPoints();
+  this->Referenced = false;
+  int nc = 3;
+  for (vtkDataArray* a : arrays)
+  {
+    nc += a->GetNumberOfComponents();
+  }
+  this->NumberOfChannels = nc;
+  this->Values.resize(static_cast<size_t>(nPoints) * nc);
+  vtkDataArray* coords = grid->GetPoints()->GetData();
+  for (vtkIdType p = 0; p < nPoints; ++p)
+  {
+    double* v = &this->Values[static_cast<size_t>(p) * nc];
+    coords->GetTuple(p, v);
+    int ch = 3;
+    for (vtkDataArray* a : arrays)
+    {
+      for (int c = 0; c < a->GetNumberOfComponents(); ++c)
+      {
+        v[ch++] = a->GetComponent(p, c);
+      }
+    }
+  }
+  this->Classify(grid);
+  return true;
+}
+
+//------------------------------------------------------------------------------
+bool vtkBezierVolumeGridNodes::CheckGrid(vtkStructuredGrid* grid, vtkObject* reporter)
 {
   this->SkippedCells = this->InvertedCells = 0;
   grid->GetDimensions(this->Dimensions);
@@ -51,32 +87,23 @@ bool vtkBezierVolumeGridNodes::Initialize(
     return false;
   }
 
-  int nc = 3;
-  for (vtkDataArray* a : arrays)
-  {
-    nc += a->GetNumberOfComponents();
-  }
-  this->NumberOfChannels = nc;
-  this->Values.resize(static_cast<size_t>(nPoints) * nc);
+  return true;
+}
+
+//------------------------------------------------------------------------------
+void vtkBezierVolumeGridNodes::Classify(vtkStructuredGrid* grid)
+{
+  const int* d = this->Dimensions;
+  const int nc = this->NumberOfChannels;
+  const vtkIdType nPoints = grid->GetNumberOfPoints();
   this->NodeValid.assign(static_cast<size_t>(nPoints), 1);
-  vtkDataArray* coords = grid->GetPoints()->GetData();
   vtkUnsignedCharArray* pointGhosts = grid->GetPointData()->GetGhostArray();
   for (vtkIdType p = 0; p < nPoints; ++p)
   {
-    double* v = &this->Values[static_cast<size_t>(p) * nc];
-    coords->GetTuple(p, v);
-    int ch = 3;
-    for (vtkDataArray* a : arrays)
-    {
-      for (int c = 0; c < a->GetNumberOfComponents(); ++c)
-      {
-        v[ch++] = a->GetComponent(p, c);
-      }
-    }
     bool ok = true;
-    for (int c = 0; c < nc; ++c)
+    for (int c = 0; c < nc && ok; ++c)
     {
-      ok = ok && std::isfinite(v[c]);
+      ok = std::isfinite(this->Value(p, c));
     }
     if (pointGhosts && (pointGhosts->GetValue(p) & vtkDataSetAttributes::HIDDENPOINT))
     {
@@ -128,7 +155,9 @@ bool vtkBezierVolumeGridNodes::Initialize(
           for (int b = 0; b < 2; ++b)
             for (int a = 0; a < 2; ++a)
             {
-              const double* p = this->GetNode(ci + a, cj + b, ck + c);
+              const vtkIdType node = this->NodeId(ci + a, cj + b, ck + c);
+              const double p[3] = { this->Value(node, 0), this->Value(node, 1),
+                this->Value(node, 2) };
               const double s[3] = { a ? 0.25 : -0.25, b ? 0.25 : -0.25, c ? 0.25 : -0.25 };
               for (int x = 0; x < 3; ++x)
                 for (int axis = 0; axis < 3; ++axis)
@@ -141,13 +170,15 @@ bool vtkBezierVolumeGridNodes::Initialize(
         for (int corner = 0; corner < 8; ++corner)
         {
           const int abc[3] = { corner & 1, (corner >> 1) & 1, (corner >> 2) & 1 };
-          const double* p0 = this->GetNode(ci + abc[0], cj + abc[1], ck + abc[2]);
+          const vtkIdType n0 = this->NodeId(ci + abc[0], cj + abc[1], ck + abc[2]);
+          const double p0[3] = { this->Value(n0, 0), this->Value(n0, 1), this->Value(n0, 2) };
           double ec[3][3];
           for (int axis = 0; axis < 3; ++axis)
           {
             int n[3] = { abc[0], abc[1], abc[2] };
             n[axis] = 1 - n[axis];
-            const double* p1 = this->GetNode(ci + n[0], cj + n[1], ck + n[2]);
+            const vtkIdType n1 = this->NodeId(ci + n[0], cj + n[1], ck + n[2]);
+            const double p1[3] = { this->Value(n1, 0), this->Value(n1, 1), this->Value(n1, 2) };
             const double sign = abc[axis] ? -1.0 : 1.0;
             for (int x = 0; x < 3; ++x)
               ec[axis][x] = sign * (p1[x] - p0[x]);
@@ -172,6 +203,52 @@ bool vtkBezierVolumeGridNodes::Initialize(
       ++this->InvertedCells;
     }
   }
+}
+
+//------------------------------------------------------------------------------
+void vtkBezierVolumeGridNodes::Source::Set(vtkDataArray* a)
+{
+  this->A = a;
+  this->Components = a->GetNumberOfComponents();
+  this->F = nullptr;
+  this->D = nullptr;
+  if (auto f = vtkFloatArray::FastDownCast(a))
+  {
+    this->F = f->GetPointer(0);
+  }
+  else if (auto dd = vtkDoubleArray::FastDownCast(a))
+  {
+    this->D = dd->GetPointer(0);
+  }
+}
+
+//------------------------------------------------------------------------------
+double vtkBezierVolumeGridNodes::Source::ComponentOf(vtkIdType p, int c) const
+{
+  return this->A->GetComponent(p, c);
+}
+
+//------------------------------------------------------------------------------
+bool vtkBezierVolumeGridNodes::InitializeReferences(
+  vtkStructuredGrid* grid, vtkDataArray* scalars, int component, vtkObject* reporter)
+{
+  if (!this->CheckGrid(grid, reporter))
+  {
+    return false;
+  }
+  if (!scalars || scalars->GetNumberOfTuples() != grid->GetNumberOfPoints())
+  {
+    vtkErrorWithObjectMacro(reporter, "The scalars do not match the grid's points.");
+    return false;
+  }
+  this->Referenced = true;
+  this->Values.clear();
+  this->Values.shrink_to_fit();
+  this->NumberOfChannels = 4;
+  this->Coordinates.Set(grid->GetPoints()->GetData());
+  this->Scalars.Set(scalars);
+  this->Component = component < scalars->GetNumberOfComponents() ? component : 0;
+  this->Classify(grid);
   return true;
 }
 
@@ -180,8 +257,8 @@ bool vtkBezierVolumeGridNodes::CellControlPoints(int ci, int cj, int ck, double 
   const uint8_t* limitChannel, double* out, std::vector<double>& scratch) const
 {
   const int nc = this->NumberOfChannels;
-  auto value = [this, nc](int i, int j, int k, int ch)
-  { return this->Values[static_cast<size_t>(this->NodeId(i, j, k)) * nc + ch]; };
+  auto value = [this](int i, int j, int k, int ch)
+  { return this->Value(this->NodeId(i, j, k), ch); };
   auto valid = [this](int i, int j, int k) { return this->IsNodeValid(i, j, k); };
   return bv::GridCellControlPoints(
     this->Dimensions, ci, cj, ck, nc, beta, limitChannel, value, valid, out, scratch);

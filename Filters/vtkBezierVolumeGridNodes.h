@@ -15,6 +15,11 @@
  *   grid's majority orientation, or zero).
  * Problems with the grid as a whole (empty, fewer than two points along an axis) are reported
  * with vtkErrorWithObjectMacro on the given reporter and make Initialize() return false.
+ *
+ * InitializeReferences() is the lean variant the mapper uses: the same rules for one scalar
+ * (a component or the magnitude of one array), but the node values are read from the grid's
+ * arrays on demand instead of copied, so it costs one byte per node and one per cell. Both
+ * variants give the same values (NodeValue) and so the same control points.
  */
 #ifndef vtkBezierVolumeGridNodes_h
 #define vtkBezierVolumeGridNodes_h
@@ -22,6 +27,7 @@
 #include "vtkBezierVolumeFiltersModule.h" // For export macro
 #include "vtkType.h"                      // For vtkIdType
 
+#include <cmath>   // For std::sqrt
 #include <cstddef> // For size_t
 #include <cstdint> // For uint8_t
 #include <vector>  // For std::vector
@@ -40,13 +46,34 @@ public:
   bool Initialize(
     vtkStructuredGrid* grid, const std::vector<vtkDataArray*>& arrays, vtkObject* reporter);
 
+  /**
+   * Lean variant: channels x, y, z and one scalar, component `component` of `scalars` or its
+   * magnitude (component < 0), read from the grid on demand. The grid and array must outlive
+   * this object's use. Returns false (after an error message on reporter) as Initialize().
+   */
+  bool InitializeReferences(
+    vtkStructuredGrid* grid, vtkDataArray* scalars, int component, vtkObject* reporter);
+
+  /// Bytes held (the node copy of Initialize(), validity of nodes and cells).
+  size_t GetMemorySize() const
+  {
+    return this->Values.capacity() * sizeof(double) + this->NodeValid.capacity() +
+      this->CellEmitted.capacity();
+  }
+
+  /// Channel ch of node (i, j, k), in either variant.
+  double NodeValue(int i, int j, int k, int ch) const
+  {
+    return this->Value(this->NodeId(i, j, k), ch);
+  }
+
   const int* GetDimensions() const { return this->Dimensions; }
   int GetNumberOfChannels() const { return this->NumberOfChannels; }
   vtkIdType GetNumberOfCells() const;
   vtkIdType GetNumberOfSkippedCells() const { return this->SkippedCells; }
   vtkIdType GetNumberOfInvertedCells() const { return this->InvertedCells; }
 
-  /// Channels of node (i, j, k), indices relative to the grid's extent.
+  /// Channels of node (i, j, k), indices relative to the grid's extent (Initialize() only).
   const double* GetNode(int i, int j, int k) const
   {
     return &this->Values[static_cast<size_t>(this->NodeId(i, j, k)) * this->NumberOfChannels];
@@ -75,6 +102,52 @@ public:
     double* out, std::vector<double>& scratch) const;
 
 private:
+  // Typed read access to one array (float and double without virtual calls).
+  struct Source
+  {
+    const float* F = nullptr;
+    const double* D = nullptr;
+    vtkDataArray* A = nullptr;
+    int Components = 1;
+    void Set(vtkDataArray* a);
+    double Get(vtkIdType p, int c) const
+    {
+      const size_t at = static_cast<size_t>(p) * this->Components + c;
+      return this->F ? this->F[at] : (this->D ? this->D[at] : this->ComponentOf(p, c));
+    }
+    double ComponentOf(vtkIdType p, int c) const;
+  };
+  double Value(vtkIdType p, int ch) const
+  {
+    if (!this->Referenced)
+    {
+      return this->Values[static_cast<size_t>(p) * this->NumberOfChannels + ch];
+    }
+    if (ch < 3)
+    {
+      return this->Coordinates.Get(p, ch);
+    }
+    if (this->Component >= 0)
+    {
+      return this->Scalars.Get(p, this->Component);
+    }
+    double s = 0.0;
+    for (int c = 0; c < this->Scalars.Components; ++c)
+    {
+      const double t = this->Scalars.Get(p, c);
+      s += t * t;
+    }
+    return std::sqrt(s);
+  }
+  // Checks the grid as a whole and sets Dimensions; false after an error message.
+  bool CheckGrid(vtkStructuredGrid* grid, vtkObject* reporter);
+  // Validity, emitted cells and inverted cells from the node values (both variants).
+  void Classify(vtkStructuredGrid* grid);
+
+  bool Referenced = false;
+  Source Coordinates, Scalars;
+  int Component = 0;
+
   vtkIdType NodeId(int i, int j, int k) const
   {
     return i +

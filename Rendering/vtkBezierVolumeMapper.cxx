@@ -41,8 +41,10 @@
 #include <array>
 #include <atomic>
 #include <cmath>
+#include <cstdint>
 #include <numeric>
 #include <string>
+#include <type_traits>
 #include <unordered_map>
 #include <vector>
 
@@ -77,6 +79,22 @@ struct FaceKeyHash
       h = (h ^ static_cast<size_t>(id)) * 1099511628211ull;
     return h;
   }
+};
+
+// A cell's screen box in 8 bytes (images up to 32767 pixels a side).
+struct CompactRect
+{
+  int16_t X0 = 0, Y0 = 0, X1 = 0, Y1 = 0;
+  CompactRect() = default;
+  explicit CompactRect(const bv::PixelRect& r)
+  {
+    auto clamp = [](int v) { return static_cast<int16_t>(std::min(std::max(v, 0), 32767)); };
+    this->X0 = clamp(r.X0);
+    this->Y0 = clamp(r.Y0);
+    this->X1 = clamp(r.X1);
+    this->Y1 = clamp(r.Y1);
+  }
+  bv::PixelRect Rect() const { return bv::PixelRect{ this->X0, this->Y0, this->X1, this->Y1 }; }
 };
 
 double Milliseconds(double t0)
@@ -119,7 +137,7 @@ public:
   bv::Frame Frame;
   std::vector<unsigned char> Image;
   std::vector<float> Key;
-  std::vector<bv::PixelRect> Box;
+  std::vector<CompactRect> Box;
   std::vector<uint8_t> Active, Front, Behind;
   std::vector<int64_t> Order;
 
@@ -149,8 +167,9 @@ public:
           for (int j = 0; j < 2; ++j)
             for (int i = 0; i < 2; ++i)
             {
-              const double* n = this->Nodes.GetNode(ci + i, cj + j, ck + k);
-              std::copy(n, n + 4, corners + 4 * (i + 2 * j + 4 * k));
+              for (int ch = 0; ch < 4; ++ch)
+                corners[4 * (i + 2 * j + 4 * k) + ch] =
+                  this->Nodes.NodeValue(ci + i, cj + j, ck + k, ch);
             }
         bv::TrilinearToCubic(corners, 4, out);
         return true;
@@ -207,6 +226,20 @@ int vtkBezierVolumeMapper::FillInputPortInformation(int vtkNotUsed(port), vtkInf
   info->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkStructuredGrid");
   info->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkUnstructuredGrid");
   return 1;
+}
+
+//------------------------------------------------------------------------------
+vtkIdType vtkBezierVolumeMapper::GetStateMemorySize()
+{
+  const vtkInternals& in = *this->Internals;
+  auto bytes = [](const auto& v)
+  {
+    return static_cast<vtkIdType>(
+      v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type));
+  };
+  return in.Nodes.GetMemorySize() + bytes(in.CellIds) + bytes(in.Degrees) + bytes(in.Neighbours) +
+    bytes(in.PointScalars) + bytes(in.Key) + bytes(in.Box) + bytes(in.Active) + bytes(in.Front) +
+    bytes(in.Behind) + bytes(in.Order);
 }
 
 //------------------------------------------------------------------------------
@@ -288,11 +321,13 @@ bool vtkBezierVolumeMapper::PrepareInput()
   in.UnsupportedCells = 0;
 
   // One scalar value per point: the component or the magnitude; non-finite values stay so
-  // (their nodes or cells are skipped).
+  // (their nodes or cells are skipped). Kept as a copy for unstructured input only.
   const vtkIdType np = input->GetNumberOfPoints();
-  vtkNew<vtkDoubleArray> values;
-  values->SetName("BezierVolumeScalars");
-  values->SetNumberOfValues(np);
+  const bool structured = vtkStructuredGrid::SafeDownCast(input) != nullptr;
+  if (!structured)
+  {
+    in.PointScalars.resize(static_cast<size_t>(np));
+  }
   std::vector<double> tuple(static_cast<size_t>(ncomp));
   double lo = VTK_DOUBLE_MAX, hi = -VTK_DOUBLE_MAX;
   for (vtkIdType p = 0; p < np; ++p)
@@ -310,7 +345,10 @@ bool vtkBezierVolumeMapper::PrepareInput()
         s += t * t;
       v = std::sqrt(s);
     }
-    values->SetValue(p, v);
+    if (!structured)
+    {
+      in.PointScalars[p] = v;
+    }
     if (std::isfinite(v))
     {
       lo = std::min(lo, v);
@@ -329,8 +367,7 @@ bool vtkBezierVolumeMapper::PrepareInput()
   if (auto sg = vtkStructuredGrid::SafeDownCast(input))
   {
     in.Structured = true;
-    std::vector<vtkDataArray*> arrays{ values.Get() };
-    if (!in.Nodes.Initialize(sg, arrays, this))
+    if (!in.Nodes.InitializeReferences(sg, scalars, component, this))
     {
       return false;
     }
@@ -353,7 +390,6 @@ bool vtkBezierVolumeMapper::PrepareInput()
       vtkErrorMacro("The unstructured grid has no cells.");
       return false;
     }
-    in.PointScalars.assign(values->GetPointer(0), values->GetPointer(0) + np);
     vtkDataArray* degrees = ug->GetCellData()->GetHigherOrderDegrees();
     const vtkIdType nc = ug->GetNumberOfCells();
     vtkIdType badDegrees = 0;
@@ -501,9 +537,35 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
     return false;
   }
 
-  // Transfer function table over the scalar range, widened for Catmull-Rom overshoot.
-  const double width = in.Range[1] > in.Range[0] ? in.Range[1] - in.Range[0] : 1.0;
-  const double lo = in.Range[0] - 0.25 * width, hi = in.Range[1] + 0.25 * width;
+  // Transfer function table over the transfer functions' own range (values beyond it clamp to
+  // its ends, as VTK's transfer functions do), so the same property renders a grid and its
+  // Bezier cells alike; the data range where the functions have no extent.
+  double lo = VTK_DOUBLE_MAX, hi = -VTK_DOUBLE_MAX;
+  auto extend = [&](const double* r)
+  {
+    if (r && std::isfinite(r[0]) && std::isfinite(r[1]))
+    {
+      lo = std::min(lo, r[0]);
+      hi = std::max(hi, r[1]);
+    }
+  };
+  if (property->GetColorChannels(0) == 3 && property->GetRGBTransferFunction(0))
+  {
+    extend(property->GetRGBTransferFunction(0)->GetRange());
+  }
+  else if (property->GetGrayTransferFunction(0))
+  {
+    extend(property->GetGrayTransferFunction(0)->GetRange());
+  }
+  if (property->GetScalarOpacity(0))
+  {
+    extend(property->GetScalarOpacity(0)->GetRange());
+  }
+  if (!(hi > lo))
+  {
+    lo = in.Range[0];
+    hi = in.Range[1] > in.Range[0] ? in.Range[1] : in.Range[0] + 1.0;
+  }
   bv::TransferFunctionTable table;
   {
     const int n = 1024;
@@ -547,7 +609,7 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
   settings.MaxSteps = this->MaximumStepsPerAxis;
   settings.Thickness =
     this->UseThicknessCorrection ? bv::NonLinearThickness(this->Gamma, in.SmallestCellCount) : 1.0;
-  settings.SheetsPerDataRange = 32.0 * width / (hi - lo);
+  settings.SheetsPerDataRange = 32.0;
 
   const bool trilinear = in.Structured && this->InterpolationMode == TRILINEAR;
   const double beta = this->Tension;
@@ -561,7 +623,7 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
     {
       // Per cell: active, depth key, screen box.
       in.Key.assign(static_cast<size_t>(ncells), 0.f);
-      in.Box.assign(static_cast<size_t>(ncells), bv::PixelRect{});
+      in.Box.assign(static_cast<size_t>(ncells), CompactRect{});
       in.Active.assign(static_cast<size_t>(ncells), 0);
       vtkSMPThreadLocal<std::vector<double>> scratch;
       vtkSMPTools::For(0, ncells,
@@ -572,9 +634,11 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
           for (vtkIdType c = begin; c < end; ++c)
           {
             double minDepth = 0.0;
+            bv::PixelRect box;
             if (in.ControlPoints(c, trilinear, beta, limit, ctrl, s) &&
-              bv::CellRenderer::CellBounds(ctrl, frame, frame.Bounds(), in.Box[c], minDepth))
+              bv::CellRenderer::CellBounds(ctrl, frame, frame.Bounds(), box, minDepth))
             {
+              in.Box[c] = CompactRect(box);
               in.Active[c] = 1;
               in.Key[c] = static_cast<float>(minDepth);
             }
@@ -610,8 +674,8 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
             dims,
             [&](int i, int j, int k)
             {
-              const double* n = in.Nodes.GetNode(i, j, k);
-              return glm::dvec3(n[0], n[1], n[2]);
+              return glm::dvec3(in.Nodes.NodeValue(i, j, k, 0), in.Nodes.NodeValue(i, j, k, 1),
+                in.Nodes.NodeValue(i, j, k, 2));
             },
             view, in.Front, in.Behind);
           const int cells[3] = { in.Cells[0], in.Cells[1], in.Cells[2] };
@@ -684,7 +748,7 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
         std::vector<double> rows(static_cast<size_t>(H) + 1, 0.0);
         for (int64_t c : in.Order)
         {
-          const bv::PixelRect& b = in.Box[c];
+          const bv::PixelRect b = in.Box[c].Rect();
           if (b.Empty())
             continue;
           const double w = b.X1 - b.X0;
@@ -726,7 +790,7 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
               for (size_t o = begin; o < end; ++o)
               {
                 const int64_t c = in.Order[o];
-                if (in.Box[c].Intersect(band).Empty())
+                if (in.Box[c].Rect().Intersect(band).Empty())
                   continue;
                 if (!in.ControlPoints(c, trilinear, beta, limit, ctrl, scratches[b]))
                   continue;

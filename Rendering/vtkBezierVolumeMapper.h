@@ -245,6 +245,15 @@ public:
   void SetInputData(vtkDataSet* input);
 
   /**
+   * Bytes the mapper keeps beyond its input after a render: the input cache (for structured
+   * input one validity byte per node and one per cell; for unstructured input the renderable
+   * cells, their degrees, face neighbours and a scalar per point) and the per-frame cell state
+   * (depth key, screen box, activity, face masks, order). The final image buffers are not
+   * counted.
+   */
+  vtkIdType GetStateMemorySize();
+
+  /**
    * Renders the volume into the renderer (called by vtkVolume).
    */
   void Render(vtkRenderer* ren, vtkVolume* vol) override;

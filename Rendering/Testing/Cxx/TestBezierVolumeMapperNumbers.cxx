@@ -126,11 +126,9 @@ void TestStructuredEqualsBezier()
               << diff / a->GetNumberOfValues() << ", " << differ << " of " << a->GetNumberOfValues()
               << " values differ by more than 1e-4\n";
     CHECK(sum > 100.0, "the warped grid's image is almost empty: " << sum);
-    // Equal but for the last bits of the lattice (the filter builds it globally, the mapper per
-    // cell), which can move a pixel centre across the edge of a face seen edge-on.
-    CHECK(worst < 0.01 && diff / a->GetNumberOfValues() < 1e-4,
-      "structured and Bezier-cell images differ by " << worst << " (mean "
-                                                     << diff / a->GetNumberOfValues() << ")");
+    // The same control points (the filter and the mapper share the Catmull-Rom code and the
+    // lattice is shared bit for bit), the same transfer table: the same image.
+    CHECK(worst < 1e-6, "structured and Bezier-cell images differ by " << worst);
     CHECK(structured->GetNumberOfCellsRendered() == 60 && bezier->GetNumberOfCellsRendered() == 60,
       "cells rendered " << structured->GetNumberOfCellsRendered() << " and "
                         << bezier->GetNumberOfCellsRendered());
@@ -300,6 +298,10 @@ void TestProgressAndAbort()
   CHECK(progress->Calls >= 5 && progress->Monotone && progress->Last == 1.0,
     "progress: " << progress->Calls << " calls, last " << progress->Last);
   const vtkIdType full = mapper->GetNumberOfCellsRendered();
+  // Memory linear in the input and small: bytes of mapper state per cell of a 11^3-cell grid.
+  const double perCell = double(mapper->GetStateMemorySize()) / 1331.0;
+  std::cout << "mapper state: " << perCell << " bytes per cell (structured input)\n";
+  CHECK(perCell > 10.0 && perCell <= 32.0, "mapper state " << perCell << " bytes per cell");
   vtkNew<Aborter> abort;
   abort->AbortAt = 0.5;
   const unsigned long tag = mapper->AddObserver(vtkCommand::ProgressEvent, abort);
