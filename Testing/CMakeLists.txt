@@ -8,6 +8,16 @@ set(_bv_env
   "BEZIERVOLUME_TEMP_DIR=${_bv_temp}")
 
 find_program(BEZIERVOLUME_PVPYTHON pvpython)
+find_program(BEZIERVOLUME_PVBATCH pvbatch)
+find_program(BEZIERVOLUME_PARAVIEW paraview)
+find_program(BEZIERVOLUME_MPIEXEC NAMES mpirun mpiexec)
+find_program(BEZIERVOLUME_XVFB_RUN xvfb-run)
+# MPI ranks sharing one X server: under xvfb-run's access control the second rank's connection
+# fails now and then (measured: 1 run in 6), so the MPI tests get their own server without it.
+set(_bv_mpi_x)
+if (BEZIERVOLUME_XVFB_RUN)
+  set(_bv_mpi_x ${BEZIERVOLUME_XVFB_RUN} -a -s "-ac -screen 0 1024x768x24")
+endif ()
 find_program(BEZIERVOLUME_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 
 function (bezier_volume_test name)
@@ -25,6 +35,45 @@ if (BEZIERVOLUME_BUILD_PLUGIN AND BEZIERVOLUME_PVPYTHON)
     ${BEZIERVOLUME_PVPYTHON} "${_bv_test_dir}/TestFilterSurfaceBluntFin.py"
     "$<TARGET_FILE:BezierVolume>" "${_bv_baselines}/FilterSurfaceBluntFin.png"
     "${_bv_temp}/FilterSurfaceBluntFin.png")
+  # The Bezier Volume representation: PLOT3D straight in, and through the filter's Bezier cells
+  # (one baseline: both render the same image), pvbatch, MPI against the serial baseline, the
+  # GUI, and state files.
+  set(_bv_rep "${_bv_test_dir}/TestBezierVolumeRepresentation.py")
+  bezier_volume_test(BezierVolume-pvpython-RepresentationBluntFin
+    ${BEZIERVOLUME_PVPYTHON} "${_bv_rep}" "$<TARGET_FILE:BezierVolume>" bluntfin
+    "${_bv_baselines}/BezierVolumeRepresentationBluntFin.png" "${_bv_temp}/RepresentationBluntFin.png")
+  bezier_volume_test(BezierVolume-pvpython-RepresentationBluntFinCells
+    ${BEZIERVOLUME_PVPYTHON} "${_bv_rep}" "$<TARGET_FILE:BezierVolume>" bluntfin-cells
+    "${_bv_baselines}/BezierVolumeRepresentationBluntFin.png" "${_bv_temp}/RepresentationBluntFinCells.png")
+  bezier_volume_test(BezierVolume-pvpython-RepresentationState
+    ${BEZIERVOLUME_PVPYTHON} "${_bv_test_dir}/TestBezierVolumeState.py" "$<TARGET_FILE:BezierVolume>"
+    "${_bv_temp}/BezierVolumeState.pvsm")
+  if (BEZIERVOLUME_PVBATCH)
+    bezier_volume_test(BezierVolume-pvbatch-RepresentationBluntFin
+      ${BEZIERVOLUME_PVBATCH} "${_bv_rep}" "$<TARGET_FILE:BezierVolume>" bluntfin
+      "${_bv_baselines}/BezierVolumeRepresentationBluntFin.png" "${_bv_temp}/pvbatchRepresentationBluntFin.png")
+    bezier_volume_test(BezierVolume-pvbatch-RepresentationWarped
+      ${BEZIERVOLUME_PVBATCH} "${_bv_rep}" "$<TARGET_FILE:BezierVolume>" warped
+      "${_bv_baselines}/BezierVolumeRepresentationWarped.png" "${_bv_temp}/pvbatchRepresentationWarped.png")
+    if (BEZIERVOLUME_MPIEXEC)
+      # Two ranks, each rendering its piece of the warped grid with a ghost layer, composited
+      # by ParaView: compared with the serial baseline.
+      bezier_volume_test(BezierVolume-mpi-RepresentationWarped
+        ${_bv_mpi_x} ${BEZIERVOLUME_MPIEXEC} --allow-run-as-root -np 2 ${BEZIERVOLUME_PVBATCH} --symmetric
+        "${_bv_rep}" "$<TARGET_FILE:BezierVolume>" warped
+        "${_bv_baselines}/BezierVolumeRepresentationWarped.png" "${_bv_temp}/mpiRepresentationWarped.png")
+      bezier_volume_test(BezierVolume-mpi-RepresentationBluntFin
+        ${_bv_mpi_x} ${BEZIERVOLUME_MPIEXEC} --allow-run-as-root -np 2 ${BEZIERVOLUME_PVBATCH}
+        "${_bv_rep}" "$<TARGET_FILE:BezierVolume>" bluntfin
+        "${_bv_baselines}/BezierVolumeRepresentationBluntFin.png" "${_bv_temp}/mpiRepresentationBluntFin.png")
+    endif ()
+  endif ()
+  if (BEZIERVOLUME_PARAVIEW)
+    bezier_volume_test(BezierVolume-gui-Representation
+      ${BEZIERVOLUME_PVPYTHON} "${_bv_test_dir}/RunGuiTest.py" ${BEZIERVOLUME_PARAVIEW}
+      "$<TARGET_FILE_DIR:BezierVolume>" "${_bv_baselines}/BezierVolumeRepresentationGui.png"
+      "${_bv_temp}/RepresentationGui.png")
+  endif ()
   # The README's main command, run as written (built-in dataset, no ../shared needed).
   bezier_volume_test(BezierVolume-pvpython-MainJob
     ${BEZIERVOLUME_PVPYTHON} "${PROJECT_SOURCE_DIR}/Examples/render_builtin.py"

@@ -1,0 +1,324 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vtkBezierVolumeRepresentation.h"
+
+#include "vtkBezierVolumeMapper.h"
+
+#include "vtkAlgorithmOutput.h"
+#include "vtkCallbackCommand.h"
+#include "vtkCellData.h"
+#include "vtkColorTransferFunction.h"
+#include "vtkCommand.h"
+#include "vtkCompositeDataIterator.h"
+#include "vtkCompositeDataSet.h"
+#include "vtkDataSetAttributes.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkMath.h"
+#include "vtkMatrix4x4.h"
+#include "vtkNew.h"
+#include "vtkObjectFactory.h"
+#include "vtkPVLODVolume.h"
+#include "vtkPVRenderView.h"
+#include "vtkRenderer.h"
+#include "vtkScalarsToColors.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
+#include "vtkStructuredGrid.h"
+#include "vtkUnsignedCharArray.h"
+#include "vtkUnstructuredGrid.h"
+#include "vtkVolumeProperty.h"
+
+#include <algorithm>
+
+vtkStandardNewMacro(vtkBezierVolumeRepresentation);
+
+namespace
+{
+// Bounds of the cells that are not ghosts (what this piece draws).
+void OwnedBounds(vtkDataSet* ds, double bounds[6])
+{
+  vtkMath::UninitializeBounds(bounds);
+  vtkUnsignedCharArray* ghosts = ds->GetCellData()->GetGhostArray();
+  if (!ghosts)
+  {
+    if (ds->GetNumberOfCells() > 0)
+    {
+      ds->GetBounds(bounds);
+    }
+    return;
+  }
+  bool any = false;
+  double b[6];
+  for (vtkIdType c = 0; c < ds->GetNumberOfCells(); ++c)
+  {
+    if (ghosts->GetValue(c) &
+      (vtkDataSetAttributes::DUPLICATECELL | vtkDataSetAttributes::HIDDENCELL))
+    {
+      continue;
+    }
+    ds->GetCellBounds(c, b);
+    if (!any)
+    {
+      std::copy(b, b + 6, bounds);
+      any = true;
+    }
+    for (int a = 0; a < 3; ++a)
+    {
+      bounds[2 * a] = std::min(bounds[2 * a], b[2 * a]);
+      bounds[2 * a + 1] = std::max(bounds[2 * a + 1], b[2 * a + 1]);
+    }
+  }
+}
+
+void ForwardProgress(vtkObject*, unsigned long, void* clientData, void* callData)
+{
+  auto* self = static_cast<vtkBezierVolumeRepresentation*>(clientData);
+  self->UpdateProgress(*static_cast<double*>(callData));
+}
+} // namespace
+
+//------------------------------------------------------------------------------
+vtkBezierVolumeRepresentation::vtkBezierVolumeRepresentation()
+{
+  this->Mapper = vtkSmartPointer<vtkBezierVolumeMapper>::New();
+  // ParaView decides still and interactive quality itself (LOD); no time-based adaptation.
+  this->Mapper->AutoAdjustSampleDistancesOff();
+  vtkNew<vtkCallbackCommand> progress;
+  progress->SetCallback(ForwardProgress);
+  progress->SetClientData(this);
+  this->Mapper->AddObserver(vtkCommand::ProgressEvent, progress);
+  this->Actor->SetEnableLOD(0);
+}
+
+//------------------------------------------------------------------------------
+vtkBezierVolumeRepresentation::~vtkBezierVolumeRepresentation() = default;
+
+//------------------------------------------------------------------------------
+vtkBezierVolumeMapper* vtkBezierVolumeRepresentation::GetMapper()
+{
+  return this->Mapper;
+}
+
+//------------------------------------------------------------------------------
+int vtkBezierVolumeRepresentation::FillInputPortInformation(int, vtkInformation* info)
+{
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkStructuredGrid");
+  info->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkUnstructuredGrid");
+  info->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkCompositeDataSet");
+  info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1);
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+int vtkBezierVolumeRepresentation::RequestUpdateExtent(
+  vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  if (!this->Superclass::RequestUpdateExtent(request, inputVector, outputVector))
+  {
+    return 0;
+  }
+  // One ghost level: Catmull-Rom tangents at a piece's boundary need the neighbour's nodes.
+  for (int i = 0; i < inputVector[0]->GetNumberOfInformationObjects(); ++i)
+  {
+    vtkInformation* info = inputVector[0]->GetInformationObject(i);
+    const int ghosts = info->Has(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_GHOST_LEVELS())
+      ? info->Get(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_GHOST_LEVELS())
+      : 0;
+    info->Set(
+      vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_GHOST_LEVELS(), std::max(ghosts, 1));
+  }
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+int vtkBezierVolumeRepresentation::RequestData(
+  vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  vtkMath::UninitializeBounds(this->DataBounds);
+  this->DataSize = 0;
+  this->Cache = nullptr;
+  if (inputVector[0]->GetNumberOfInformationObjects() == 1)
+  {
+    vtkDataObject* input = vtkDataObject::GetData(inputVector[0], 0);
+    vtkDataSet* leaf = nullptr;
+    int leaves = 0;
+    if (auto cds = vtkCompositeDataSet::SafeDownCast(input))
+    {
+      vtkSmartPointer<vtkCompositeDataIterator> it;
+      it.TakeReference(cds->NewIterator());
+      for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
+      {
+        auto ds = vtkDataSet::SafeDownCast(it->GetCurrentDataObject());
+        if (ds && ds->GetNumberOfCells() > 0 &&
+          (vtkStructuredGrid::SafeDownCast(ds) || vtkUnstructuredGrid::SafeDownCast(ds)))
+        {
+          ++leaves;
+          if (!leaf)
+          {
+            leaf = ds;
+          }
+        }
+      }
+      if (leaves > 1)
+      {
+        vtkWarningMacro("Bezier Volume draws the first of the " << leaves
+                                                                << " blocks of a composite "
+                                                                   "dataset only.");
+      }
+    }
+    else
+    {
+      leaf = vtkDataSet::SafeDownCast(input);
+    }
+    if (leaf)
+    {
+      this->Cache.TakeReference(leaf->NewInstance());
+      this->Cache->ShallowCopy(leaf);
+      OwnedBounds(this->Cache, this->DataBounds);
+      this->DataSize = this->Cache->GetActualMemorySize();
+    }
+  }
+  if (!this->Cache)
+  {
+    // Ranks without data still take part in the view's collective data delivery and ordered
+    // compositing: give them an empty piece, never none.
+    this->Cache = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  }
+  return this->Superclass::RequestData(request, inputVector, outputVector);
+}
+
+//------------------------------------------------------------------------------
+int vtkBezierVolumeRepresentation::ProcessViewRequest(
+  vtkInformationRequestKey* request_type, vtkInformation* inInfo, vtkInformation* outInfo)
+{
+  if (!this->Superclass::ProcessViewRequest(request_type, inInfo, outInfo))
+  {
+    return 0;
+  }
+  if (request_type == vtkPVView::REQUEST_UPDATE())
+  {
+    vtkPVRenderView::SetPiece(inInfo, this, this->Cache, this->DataSize);
+    // The volumetric data is rendered where it is; never delivered to the client.
+    vtkPVRenderView::SetDeliverToClientAndRenderingProcesses(inInfo, this, false, false);
+    outInfo->Set(vtkPVRenderView::NEED_ORDERED_COMPOSITING(), 1);
+    vtkNew<vtkMatrix4x4> matrix;
+    this->Actor->GetMatrix(matrix);
+    vtkPVRenderView::SetGeometryBounds(inInfo, this, this->DataBounds, matrix);
+    vtkPVRenderView::SetRequiresDistributedRendering(inInfo, this, true);
+    vtkPVRenderView::SetOrderedCompositingConfiguration(
+      inInfo, this, vtkPVRenderView::USE_BOUNDS_FOR_REDISTRIBUTION, this->DataBounds);
+  }
+  else if (request_type == vtkPVView::REQUEST_UPDATE_LOD())
+  {
+    vtkPVRenderView::SetRequiresDistributedRenderingLOD(inInfo, this, true);
+  }
+  else if (request_type == vtkPVView::REQUEST_RENDER())
+  {
+    vtkAlgorithmOutput* producer = vtkPVRenderView::GetPieceProducer(inInfo, this);
+    vtkDataObject* data = producer ? producer->GetProducer()->GetOutputDataObject(0) : nullptr;
+    auto ds = vtkDataSet::SafeDownCast(data);
+    if (ds && ds->GetNumberOfCells() > 0)
+    {
+      this->Mapper->SetInputConnection(producer);
+      this->UpdateMapperParameters(inInfo->Has(vtkPVRenderView::USE_LOD()) != 0);
+      this->Actor->SetMapper(this->Mapper);
+    }
+    else
+    {
+      this->Actor->SetMapper(nullptr);
+    }
+  }
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+void vtkBezierVolumeRepresentation::UpdateMapperParameters(bool lod)
+{
+  vtkInformation* info = this->GetInputArrayInformation(0);
+  const char* name = nullptr;
+  if (info && info->Has(vtkDataObject::FIELD_NAME()))
+  {
+    name = info->Get(vtkDataObject::FIELD_NAME());
+  }
+  this->Mapper->SelectScalarArray(name);
+  this->Mapper->SetScalarMode(VTK_SCALAR_MODE_USE_POINT_FIELD_DATA);
+  if (vtkColorTransferFunction* ctf = this->Property->GetRGBTransferFunction(0))
+  {
+    this->Mapper->SetVectorMode(ctf->GetVectorMode() == vtkScalarsToColors::COMPONENT
+        ? vtkBezierVolumeMapper::COMPONENT
+        : vtkBezierVolumeMapper::MAGNITUDE);
+    this->Mapper->SetVectorComponent(ctf->GetVectorComponent());
+  }
+  this->Property->SetIndependentComponents(true);
+  this->Mapper->SetImageSampleDistance(
+    static_cast<float>(lod ? this->LODImageSampleDistance : this->ImageSampleDistance));
+}
+
+//------------------------------------------------------------------------------
+bool vtkBezierVolumeRepresentation::AddToView(vtkView* view)
+{
+  if (auto rview = vtkPVRenderView::SafeDownCast(view))
+  {
+    rview->GetRenderer()->AddActor(this->Actor);
+    return this->Superclass::AddToView(view);
+  }
+  return false;
+}
+
+//------------------------------------------------------------------------------
+bool vtkBezierVolumeRepresentation::RemoveFromView(vtkView* view)
+{
+  if (auto rview = vtkPVRenderView::SafeDownCast(view))
+  {
+    rview->GetRenderer()->RemoveActor(this->Actor);
+    return this->Superclass::RemoveFromView(view);
+  }
+  return false;
+}
+
+//------------------------------------------------------------------------------
+void vtkBezierVolumeRepresentation::SetInterpolationMode(int mode)
+{
+  this->Mapper->SetInterpolationMode(mode);
+}
+void vtkBezierVolumeRepresentation::SetTension(double beta)
+{
+  this->Mapper->SetTension(beta);
+}
+void vtkBezierVolumeRepresentation::SetUseMonotoneLimiter(int on)
+{
+  this->Mapper->SetUseMonotoneLimiter(on);
+}
+void vtkBezierVolumeRepresentation::SetStepScale(double scale)
+{
+  this->Mapper->SetStepScale(scale);
+}
+void vtkBezierVolumeRepresentation::SetOpacityMode(int mode)
+{
+  this->Mapper->SetOpacityMode(mode);
+}
+void vtkBezierVolumeRepresentation::SetUseThicknessCorrection(int on)
+{
+  this->Mapper->SetUseThicknessCorrection(on);
+}
+void vtkBezierVolumeRepresentation::SetGamma(double gamma)
+{
+  this->Mapper->SetGamma(gamma);
+}
+void vtkBezierVolumeRepresentation::SetSortMode(int mode)
+{
+  this->Mapper->SetSortMode(mode);
+}
+void vtkBezierVolumeRepresentation::SetNumberOfThreads(int n)
+{
+  this->Mapper->SetNumberOfThreads(n);
+}
+
+//------------------------------------------------------------------------------
+void vtkBezierVolumeRepresentation::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "ImageSampleDistance: " << this->ImageSampleDistance << "\n";
+  os << indent << "LODImageSampleDistance: " << this->LODImageSampleDistance << "\n";
+  os << indent << "Mapper:\n";
+  this->Mapper->PrintSelf(os, indent.GetNextIndent());
+}
