@@ -45,6 +45,8 @@ if (BEZIERVOLUME_BUILD_PLUGIN AND BEZIERVOLUME_PVPYTHON)
   bezier_volume_test(BezierVolume-pvpython-RepresentationBluntFinCells
     ${BEZIERVOLUME_PVPYTHON} "${_bv_rep}" "$<TARGET_FILE:BezierVolume>" bluntfin-cells
     "${_bv_baselines}/BezierVolumeRepresentationBluntFin.png" "${_bv_temp}/RepresentationBluntFinCells.png")
+  bezier_volume_test(BezierVolume-pvpython-RepresentationEditors
+    ${BEZIERVOLUME_PVPYTHON} "${_bv_test_dir}/TestBezierVolumeEditors.py" "$<TARGET_FILE:BezierVolume>")
   bezier_volume_test(BezierVolume-pvpython-RepresentationState
     ${BEZIERVOLUME_PVPYTHON} "${_bv_test_dir}/TestBezierVolumeState.py" "$<TARGET_FILE:BezierVolume>"
     "${_bv_temp}/BezierVolumeState.pvsm")

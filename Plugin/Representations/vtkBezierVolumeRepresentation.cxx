@@ -87,6 +87,7 @@ vtkBezierVolumeRepresentation::vtkBezierVolumeRepresentation()
   progress->SetClientData(this);
   this->Mapper->AddObserver(vtkCommand::ProgressEvent, progress);
   this->Actor->SetEnableLOD(0);
+  this->SetProgressText("Rendering Bezier Volume");
 }
 
 //------------------------------------------------------------------------------
