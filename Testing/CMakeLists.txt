@@ -8,17 +8,21 @@ set(_bv_env
   "BEZIERVOLUME_TEMP_DIR=${_bv_temp}")
 
 find_program(BEZIERVOLUME_PVPYTHON pvpython)
+find_program(BEZIERVOLUME_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 find_program(BEZIERVOLUME_PVBATCH pvbatch)
 find_program(BEZIERVOLUME_PARAVIEW paraview)
 find_program(BEZIERVOLUME_MPIEXEC NAMES mpirun mpiexec)
 find_program(BEZIERVOLUME_XVFB_RUN xvfb-run)
 # MPI ranks sharing one X server: under xvfb-run's access control the second rank's connection
 # fails now and then (measured: 1 run in 6), so the MPI tests get their own server without it.
+# Even then it happens now and then (measured: 1 run in 10): retried once on that message only.
 set(_bv_mpi_x)
-if (BEZIERVOLUME_XVFB_RUN)
-  set(_bv_mpi_x ${BEZIERVOLUME_XVFB_RUN} -a -s "-ac -screen 0 1024x768x24")
+if (BEZIERVOLUME_SYSTEM_PYTHON)
+  set(_bv_mpi_x ${BEZIERVOLUME_SYSTEM_PYTHON} "${_bv_test_dir}/retry_on_x_failure.py")
 endif ()
-find_program(BEZIERVOLUME_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if (BEZIERVOLUME_XVFB_RUN)
+  list(APPEND _bv_mpi_x ${BEZIERVOLUME_XVFB_RUN} -a -s "-ac -screen 0 1024x768x24")
+endif ()
 
 function (bezier_volume_test name)
   add_test(NAME ${name} COMMAND ${ARGN})

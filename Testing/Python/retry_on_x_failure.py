@@ -1,0 +1,17 @@
+"""Runs a command; if it fails because a process could not connect to the X server (seen now
+and then when two MPI ranks open their windows on one Xvfb at the same moment: "bad X server
+connection"), runs it once more. Any other failure is reported as it is.
+
+    python3 retry_on_x_failure.py COMMAND [ARGS...]
+"""
+import subprocess
+import sys
+
+for attempt in (1, 2):
+    run = subprocess.run(sys.argv[1:], stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+    text = run.stdout.decode(errors="replace")
+    sys.stdout.write(text)
+    sys.stdout.flush()
+    if run.returncode == 0 or "bad X server connection" not in text or attempt == 2:
+        sys.exit(run.returncode)
+    print("retry_on_x_failure: an X connection failed (infrastructure, not the test); retrying once")
