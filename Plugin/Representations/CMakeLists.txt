@@ -1,2 +1,1 @@
-vtk_module_add_module(BezierVolume::Representations
-  CLASSES vtkBezierVolumeRepresentation)
+vtk_module_add_module(BezierVolume::Representations CLASSES vtkBezierVolumeRepresentation)

@@ -136,11 +136,10 @@ int vtkBezierVolumeRepresentation::RequestData(
 {
   vtkMath::UninitializeBounds(this->DataBounds);
   this->DataSize = 0;
-  this->Cache = nullptr;
+  vtkDataSet* leaf = nullptr;
   if (inputVector[0]->GetNumberOfInformationObjects() == 1)
   {
     vtkDataObject* input = vtkDataObject::GetData(inputVector[0], 0);
-    vtkDataSet* leaf = nullptr;
     int leaves = 0;
     if (auto cds = vtkCompositeDataSet::SafeDownCast(input))
     {
@@ -170,19 +169,30 @@ int vtkBezierVolumeRepresentation::RequestData(
     {
       leaf = vtkDataSet::SafeDownCast(input);
     }
-    if (leaf)
+  }
+  // The piece handed to the view changes only when the data does (ranks without data keep one
+  // empty piece): the view's ordered-compositing set-up runs collectives only when some piece
+  // changed, so the ranks must agree on that.
+  if (leaf)
+  {
+    if (leaf != this->CachedInput || leaf->GetMTime() != this->CachedInputTime || !this->Cache ||
+      !this->Cache->IsA(leaf->GetClassName()))
     {
       this->Cache.TakeReference(leaf->NewInstance());
       this->Cache->ShallowCopy(leaf);
-      OwnedBounds(this->Cache, this->DataBounds);
-      this->DataSize = this->Cache->GetActualMemorySize();
+      this->CachedInput = leaf;
+      this->CachedInputTime = leaf->GetMTime();
     }
+    OwnedBounds(this->Cache, this->DataBounds);
+    this->DataSize = this->Cache->GetActualMemorySize();
   }
-  if (!this->Cache)
+  else if (!this->Cache || this->Cache->GetNumberOfCells() > 0 || this->CachedInput)
   {
     // Ranks without data still take part in the view's collective data delivery and ordered
     // compositing: give them an empty piece, never none.
     this->Cache = vtkSmartPointer<vtkUnstructuredGrid>::New();
+    this->CachedInput = nullptr;
+    this->CachedInputTime = 0;
   }
   return this->Superclass::RequestData(request, inputVector, outputVector);
 }

@@ -79,6 +79,8 @@ protected:
 
   vtkSmartPointer<vtkBezierVolumeMapper> Mapper;
   vtkSmartPointer<vtkDataSet> Cache;
+  vtkDataSet* CachedInput = nullptr; // identity only, never dereferenced
+  vtkMTimeType CachedInputTime = 0;
   double ImageSampleDistance = 1.0;
   double LODImageSampleDistance = 2.0;
 
