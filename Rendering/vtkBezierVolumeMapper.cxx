@@ -741,7 +741,17 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
       const double t2 = vtkTimerLog::GetUniversalTime();
       const int threads = std::max(1, vtkSMPTools::GetEstimatedNumberOfThreads());
       const int H = frame.Height;
-      int bands = std::max(1, std::min(threads, H / 8));
+      // One band per thread balances poorly: a chunk of the visibility order is spatially
+      // clustered, so at the chunk's end one thread waits. Where cells are small against the
+      // image, four bands per thread (taken dynamically) cost little duplicated work.
+      double meanHeight = 0.0;
+      for (int64_t c : in.Order)
+        meanHeight += in.Box[c].Y1 - in.Box[c].Y0;
+      meanHeight /= std::max<size_t>(in.Order.size(), 1);
+      int perThread = 1;
+      while (perThread < 4 && meanHeight * 8.0 * perThread * 2 * threads < H)
+        perThread *= 2;
+      int bands = std::max(1, std::min(threads * perThread, H / 8));
       std::vector<int> cuts{ 0 };
       if (bands > 1)
       {
