@@ -68,6 +68,13 @@ if (BEZIERVOLUME_BUILD_PLUGIN AND BEZIERVOLUME_PVPYTHON)
         ${_bv_mpi_x} ${BEZIERVOLUME_MPIEXEC} --allow-run-as-root -np 2 ${BEZIERVOLUME_PVBATCH} --symmetric
         "${_bv_rep}" "$<TARGET_FILE:BezierVolume>" warped
         "${_bv_baselines}/BezierVolumeRepresentationWarped.png" "${_bv_temp}/mpiRepresentationWarped.png")
+      # Not in the suite either: `mpirun -np 2 pvserver` with a pvpython client
+      # (Testing/Python/TestPvserver.py) renders the serial image when the server ranks get
+      # their X connections, but on this Xvfb set-up the server reports "remote rendering not
+      # available" in about 1 run in 4 (X connections of several processes fail now and then),
+      # which a one-shot CI cannot absorb. Run it by hand:
+      #   xvfb-run -a -s "-ac" pvpython Testing/Python/TestPvserver.py BezierVolume.so \
+      #     Testing/Data/Baseline/BezierVolumeRepresentationWarped.png out.png
       # Not in the suite: plain (non-symmetric) `mpirun -np 2 pvbatch` on the blunt fin, where
       # rank 1 has no data, hung once in ~25 runs (rank 0 in the view's ordered-compositing
       # AllGather, rank 1 back in its RMI loop); see README, known limitations. Run it by hand:

@@ -1,6 +1,7 @@
 """Runs a command; if it fails because a process could not connect to the X server (seen now
 and then when two MPI ranks open their windows on one Xvfb at the same moment: "bad X server
-connection"), runs it once more. Any other failure is reported as it is.
+connection", or, for pvserver, the server then reporting that it cannot render), runs it once
+more. Any other failure is reported as it is.
 
     python3 retry_on_x_failure.py COMMAND [ARGS...]
 """
@@ -12,6 +13,8 @@ for attempt in (1, 2):
     text = run.stdout.decode(errors="replace")
     sys.stdout.write(text)
     sys.stdout.flush()
-    if run.returncode == 0 or "bad X server connection" not in text or attempt == 2:
+    x_failed = ("bad X server connection" in text or
+                "require remote rendering which, however, is not available" in text)
+    if run.returncode == 0 or not x_failed or attempt == 2:
         sys.exit(run.returncode)
     print("retry_on_x_failure: an X connection failed (infrastructure, not the test); retrying once")
