@@ -164,13 +164,18 @@ def worker(scene, contender, size, data_dir):
                  "setup_ms": ours.GetSetupTime(), "sort_ms": ours.GetSortTime(),
                  "composite_ms": ours.GetCompositeTime(), "display_ms": ours.GetDisplayTime(),
                  "state_bytes_per_cell": ours.GetStateMemorySize() / max(1, grid.GetNumberOfCells())}
-    frames = []
-    for _ in range(5):
-        cam.Azimuth(1.0)
-        t = time.perf_counter()
-        win.Render()
-        win.WaitForCompletion()
-        frames.append(time.perf_counter() - t)
+    def turned_frames(n):
+        """Times of n frames, each after a 1 degree camera turn."""
+        times = []
+        for _ in range(n):
+            cam.Azimuth(1.0)
+            t = time.perf_counter()
+            win.Render()
+            win.WaitForCompletion()
+            times.append(time.perf_counter() - t)
+        return times
+
+    frames = turned_frames(5)
     if ours is not None:
         stats["segments_per_second"] = ours.GetNumberOfSegmentsComposited() / max(frames[-1], 1e-9)
     result = {"first_s": first, "steady_s": statistics.median(frames),
@@ -181,14 +186,7 @@ def worker(scene, contender, size, data_dir):
         times = {}
         for threads in (1, 2):
             ours.SetNumberOfThreads(threads)
-            runs = []
-            for _ in range(3):
-                cam.Azimuth(1.0)
-                t = time.perf_counter()
-                win.Render()
-                win.WaitForCompletion()
-                runs.append(time.perf_counter() - t)
-            times[threads] = statistics.median(runs)
+            times[threads] = statistics.median(turned_frames(3))
         result["threads_1_s"], result["threads_2_s"] = times[1], times[2]
     return result
 

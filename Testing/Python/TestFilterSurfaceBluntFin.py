@@ -2,6 +2,7 @@
 import os
 import sys
 
+from bv_scenes import make_view
 from bv_testing import compare_images, data_file, load_plugin
 
 plugin, baseline, output = sys.argv[1:4]
@@ -9,14 +10,7 @@ pvs = load_plugin(plugin)
 xyz, q = data_file("bluntfinxyz.bin"), data_file("bluntfinq.bin")
 reader = pvs.PLOT3DReader(registrationName="bluntfin", FileName=xyz, QFileName=[q])
 cells = pvs.StructuredGridToBezierHexahedra(Input=reader)
-view = pvs.CreateView("RenderView")
-view.ViewSize = [400, 400]
-view.OrientationAxesVisibility = 0
-view.Background = [0.2, 0.2, 0.25]
-try:
-    view.UseColorPaletteForBackground = 0
-except AttributeError:
-    pass
+view = make_view(pvs, background=(0.2, 0.2, 0.25))
 display = pvs.Show(cells, view)
 display.SetRepresentationType("Surface")
 pvs.ColorBy(display, ("POINTS", "Density"))

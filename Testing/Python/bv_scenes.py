@@ -2,6 +2,20 @@
 from bv_testing import data_file
 
 
+def make_view(pvs, size=(400, 400), background=(0.1, 0.1, 0.15), view=None):
+    """A render view of the tests: fixed size and background, no orientation axes."""
+    if view is None:
+        view = pvs.CreateView("RenderView")
+    view.ViewSize = list(size)
+    view.OrientationAxesVisibility = 0
+    view.Background = list(background)
+    try:
+        view.UseColorPaletteForBackground = 0
+    except AttributeError:
+        pass
+    return view
+
+
 def setup_scene(pvs, case, view=None, size=(400, 400)):
     """Builds one scene and returns (view, display, data proxy).
 
@@ -25,15 +39,7 @@ def setup_scene(pvs, case, view=None, size=(400, 400)):
         else:
             eye, focus, unit = [3.5, -5.0, 4.5], [0.0, 0.0, 0.0], 0.5
         array = "Scalars"
-    if view is None:
-        view = pvs.CreateView("RenderView")
-    view.ViewSize = list(size)
-    view.OrientationAxesVisibility = 0
-    view.Background = [0.1, 0.1, 0.15]
-    try:
-        view.UseColorPaletteForBackground = 0
-    except AttributeError:
-        pass
+    view = make_view(pvs, size, view=view)
     display = pvs.Show(data, view)
     display.SetRepresentationType("Bezier Volume")
     pvs.ColorBy(display, ("POINTS", array))
