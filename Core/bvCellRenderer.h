@@ -285,8 +285,7 @@ public:
             const double* a = oc + NC * AxisIndex(axis, i, j, k);
             const double* b = oc + NC * AxisIndex(axis, i + 1, j, k);
             if (allInFront)
-              s += std::hypot(frame.ScreenX(b[0], b[2]) - frame.ScreenX(a[0], a[2]),
-                frame.ScreenY(b[1], b[2]) - frame.ScreenY(a[1], a[2]));
+              s += ScreenDistance(frame, a, b);
             dv += std::fabs(b[4] - a[4]);
           }
           screenLen[axis] = std::max(screenLen[axis], s);
@@ -295,16 +294,11 @@ public:
         }
     const double scale = settings.StepScale > 0.0 ? settings.StepScale : 1.0;
     const int maxSteps = std::max(settings.MaxSteps, 1);
-    auto steps = [&](double n)
-    {
-      if (!allInFront || !(n < maxSteps))
-        return maxSteps;
-      return std::max(static_cast<int>(std::ceil(n)), 1);
-    };
+    auto steps = [&](double n) { return StepCount(n, maxSteps, allInFront); };
     const int nu = steps(screenLen[0] * scale), nv = steps(screenLen[1] * scale);
     const double range = tf.GetRangeMax() - tf.GetRangeMin();
-    const int nw = std::max(steps(screenLen[2] * scale),
-      std::min(steps(scale * settings.SheetsPerDataRange * dataVar / range), maxSteps));
+    const int nw = std::max(
+      steps(screenLen[2] * scale), steps(scale * settings.SheetsPerDataRange * dataVar / range));
 
     // 5. Per-pixel state of this cell over its box.
     const int bw = box.X1 - box.X0, bh = box.Y1 - box.Y0;
@@ -482,14 +476,25 @@ private:
   static void Basis(int n, std::vector<double>& out)
   {
     out.resize(4 * static_cast<size_t>(n + 1));
+    double derivative[4];
     for (int i = 0; i <= n; ++i)
-    {
-      const double t = static_cast<double>(i) / n, s = 1.0 - t;
-      out[4 * i] = s * s * s;
-      out[4 * i + 1] = 3 * s * s * t;
-      out[4 * i + 2] = 3 * s * t * t;
-      out[4 * i + 3] = t * t * t;
-    }
+      CubicBasis(static_cast<double>(i) / n, &out[4 * static_cast<size_t>(i)], derivative);
+  }
+
+  /// Screen distance in pixels between two control points (clip x, y, w in channels 0-2).
+  static double ScreenDistance(const Frame& frame, const double* a, const double* b)
+  {
+    return std::hypot(frame.ScreenX(b[0], b[2]) - frame.ScreenX(a[0], a[2]),
+      frame.ScreenY(b[1], b[2]) - frame.ScreenY(a[1], a[2]));
+  }
+
+  /// Steps for n (a projected length times the step scale): at least 1, at most maxSteps, and
+  /// maxSteps for a cell reaching behind the near plane (its projection is unbounded).
+  static int StepCount(double n, int maxSteps, bool allInFront)
+  {
+    if (!allInFront || !(n < maxSteps))
+      return maxSteps;
+    return std::max(static_cast<int>(std::ceil(n)), 1);
   }
 
   /**
@@ -563,16 +568,13 @@ private:
           {
             const double* p = oc + NC * best[dir == 0 ? i + 4 * j : j + 4 * i];
             const double* q = oc + NC * best[dir == 0 ? i + 1 + 4 * j : j + 4 * (i + 1)];
-            s += std::hypot(frame.ScreenX(q[0], q[2]) - frame.ScreenX(p[0], p[2]),
-              frame.ScreenY(q[1], q[2]) - frame.ScreenY(p[1], p[2]));
+            s += ScreenDistance(frame, p, q);
           }
           len[dir] = std::max(len[dir], s);
         }
     for (int dir = 0; dir < 2; ++dir)
     {
-      const double n = len[dir] * scale;
-      fn[dir] =
-        !allInFront || !(n < maxSteps) ? maxSteps : std::max(static_cast<int>(std::ceil(n)), 1);
+      fn[dir] = StepCount(len[dir] * scale, maxSteps, allInFront);
       Basis(fn[dir], this->Bases[dir]);
     }
     this->Mesh.resize(static_cast<size_t>(fn[0] + 1) * (fn[1] + 1));

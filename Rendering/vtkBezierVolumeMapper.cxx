@@ -39,10 +39,8 @@
 
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <cmath>
 #include <cstdint>
-#include <numeric>
 #include <string>
 #include <type_traits>
 #include <unordered_map>
@@ -609,14 +607,12 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
   settings.MaxSteps = this->MaximumStepsPerAxis;
   settings.Thickness =
     this->UseThicknessCorrection ? bv::NonLinearThickness(this->Gamma, in.SmallestCellCount) : 1.0;
-  settings.SheetsPerDataRange = 32.0;
 
   const bool trilinear = in.Structured && this->InterpolationMode == TRILINEAR;
   const double beta = this->Tension;
   const bool limit = this->UseMonotoneLimiter != 0;
   const vtkIdType ncells = in.NumberOfCells();
-  std::atomic<bool> aborted(false);
-  bool ok = true;
+  bool aborted = false; // set between chunks, on this thread
 
   vtkBezierVolumeThreads::Run(this->NumberOfThreads,
     [&]()
@@ -831,11 +827,7 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
       this->NumberOfRedundantSamples = total.Redundant;
       this->CompositeTime = Milliseconds(t2);
     });
-  if (aborted)
-  {
-    ok = false;
-  }
-  return ok;
+  return !aborted;
 }
 
 //------------------------------------------------------------------------------
