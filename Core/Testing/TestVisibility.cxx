@@ -77,8 +77,34 @@ void Check(const bv::ViewPoint& view, bool blank)
 }
 } // namespace
 
+// A visibility cycle 0 -> 1 -> 2 -> 0 (each cell's "next" neighbour is in front of it) and a
+// lone cell 3: the cycle is detected (one cell forced, the nearest), then resolved in order.
+void CheckCycle()
+{
+  const int64_t n = 4;
+  std::vector<float> key = { 1.f, 2.f, 3.f, 4.f };
+  std::vector<uint8_t> front(n, 0), behind(n, 0), active(n, 1);
+  for (int c = 0; c < 3; ++c)
+  {
+    front[c] = 1u << 0;  // face 0: the next cell, in front
+    behind[c] = 1u << 1; // face 1: the previous cell, behind
+  }
+  auto nb = [](int64_t c, int f) -> int64_t
+  {
+    if (c == 3)
+      return -1;
+    return f == 0 ? (c + 1) % 3 : (f == 1 ? (c + 2) % 3 : -1);
+  };
+  std::vector<int64_t> order;
+  const int64_t forced = bv::TopologicalOrder(n, key, front, behind, active, nb, order);
+  BV_CHECK(forced == 1, "%lld cells forced out of the cycle, expected 1", (long long)forced);
+  const std::vector<int64_t> expect = { 3, 0, 2, 1 };
+  BV_CHECK(order == expect, "cycle order of %zu cells is not 3, 0, 2, 1", order.size());
+}
+
 int main()
 {
+  CheckCycle();
   for (int d = 0; d < 40; ++d)
   {
     const double th = 0.7 * d, ph = 0.31 * d;

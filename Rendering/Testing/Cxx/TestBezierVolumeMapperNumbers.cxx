@@ -7,6 +7,7 @@
 // 4. bad input: clear messages, no crash (no scalars, cell scalars, 2-D grid, mixed cells).
 #include "vtkBezierVolumeMapper.h"
 #include "vtkBezierVolumeSource.h"
+#include "vtkCallbackCommand.h"
 #include "vtkCamera.h"
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
@@ -14,6 +15,7 @@
 #include "vtkDataObject.h"
 #include "vtkDoubleArray.h"
 #include "vtkFloatArray.h"
+#include "vtkHigherOrderHexahedron.h"
 #include "vtkMatrix4x4.h"
 #include "vtkNew.h"
 #include "vtkPiecewiseFunction.h"
@@ -30,6 +32,7 @@
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace
 {
@@ -100,13 +103,24 @@ void TestStructuredEqualsBezier()
   view.Camera->SetFocalPoint(0.5, 0.5, 0.5);
   view.Camera->SetViewUp(0, 0, 1);
   view.Camera->SetClippingRange(0.5, 10);
-  for (int sort : { vtkBezierVolumeMapper::SORT_TOPOLOGICAL, vtkBezierVolumeMapper::SORT_MIN_Z })
+  struct Case
   {
+    int Sort;
+    double Tension;
+  };
+  vtkNew<vtkFloatArray> tension1;
+  for (const Case& c : { Case{ vtkBezierVolumeMapper::SORT_TOPOLOGICAL, 1.0 },
+         Case{ vtkBezierVolumeMapper::SORT_MIN_Z, 1.0 },
+         Case{ vtkBezierVolumeMapper::SORT_TOPOLOGICAL, 0.5 } })
+  {
+    const int sort = c.Sort;
+    filter->SetTension(c.Tension);
     vtkNew<vtkBezierVolumeMapper> structured, bezier;
     structured->SetInputConnection(source->GetOutputPort());
     bezier->SetInputConnection(filter->GetOutputPort());
     structured->SetSortMode(sort);
     bezier->SetSortMode(sort);
+    structured->SetTension(c.Tension);
     structured->Update();
     bezier->Update();
     vtkNew<vtkFloatArray> a, b;
@@ -137,7 +151,118 @@ void TestStructuredEqualsBezier()
       CHECK(structured->GetNumberOfCellsInCycles() == 0 && bezier->GetNumberOfCellsInCycles() == 0,
         "cycles in a convex grid");
     }
+    if (c.Tension == 1.0 && sort == vtkBezierVolumeMapper::SORT_TOPOLOGICAL)
+    {
+      tension1->DeepCopy(a);
+    }
+    if (c.Tension != 1.0)
+    {
+      double change = 0.0;
+      for (vtkIdType i = 0; i < a->GetNumberOfValues(); ++i)
+        change += std::fabs(a->GetValue(i) - tension1->GetValue(i));
+      CHECK(change > 1.0, "Tension 0.5 renders as Tension 1 (total change " << change << ")");
+    }
   }
+  filter->SetTension(1.0);
+}
+
+// 1b. Any Bezier degrees 1..3 per axis: a cube with a linear field as a Bezier hexahedron of
+// degrees (1, 2, 3) renders as the same cube as a VTK_HEXAHEDRON (degree elevation is exact).
+// A grey transfer function gives grey pixels.
+void TestDegreesAndGrey()
+{
+  auto corner = [](double a, double b, double c, double x[4])
+  {
+    x[0] = 0.2 + 0.6 * a + 0.1 * b * c;
+    x[1] = 0.2 + 0.6 * b;
+    x[2] = 0.6 * c + 0.05 * a;
+    x[3] = 0.3 + 0.4 * a + 0.2 * c;
+  };
+  const int order[3] = { 1, 2, 3 };
+  vtkNew<vtkPoints> bp;
+  vtkNew<vtkDoubleArray> bs;
+  const vtkIdType nb = (order[0] + 1) * (order[1] + 1) * (order[2] + 1);
+  bp->SetNumberOfPoints(nb);
+  bs->SetNumberOfValues(nb);
+  for (int k = 0; k <= order[2]; ++k)
+    for (int j = 0; j <= order[1]; ++j)
+      for (int i = 0; i <= order[0]; ++i)
+      {
+        // Bezier control points of a trilinear map sit on the trilinear lattice.
+        double x[4];
+        corner(double(i) / order[0], double(j) / order[1], double(k) / order[2], x);
+        const int id = vtkHigherOrderHexahedron::PointIndexFromIJK(i, j, k, order);
+        bp->SetPoint(id, x);
+        bs->SetValue(id, x[3]);
+      }
+  vtkNew<vtkUnstructuredGrid> bezierCell;
+  bezierCell->SetPoints(bp);
+  bezierCell->GetPointData()->SetScalars(bs);
+  std::vector<vtkIdType> ids(nb);
+  for (vtkIdType i = 0; i < nb; ++i)
+    ids[i] = i;
+  bezierCell->InsertNextCell(VTK_BEZIER_HEXAHEDRON, nb, ids.data());
+  vtkNew<vtkDoubleArray> degrees;
+  degrees->SetNumberOfComponents(3);
+  degrees->InsertNextTuple3(order[0], order[1], order[2]);
+  bezierCell->GetCellData()->SetHigherOrderDegrees(degrees);
+
+  vtkNew<vtkPoints> hp;
+  vtkNew<vtkDoubleArray> hs;
+  const int hexCorner[8][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 1, 1, 0 }, { 0, 1, 0 }, { 0, 0, 1 },
+    { 1, 0, 1 }, { 1, 1, 1 }, { 0, 1, 1 } };
+  vtkIdType hexIds[8];
+  for (int v = 0; v < 8; ++v)
+  {
+    double x[4];
+    corner(hexCorner[v][0], hexCorner[v][1], hexCorner[v][2], x);
+    hexIds[v] = hp->InsertNextPoint(x);
+    hs->InsertNextValue(x[3]);
+  }
+  vtkNew<vtkUnstructuredGrid> hex;
+  hex->SetPoints(hp);
+  hex->GetPointData()->SetScalars(hs);
+  hex->InsertNextCell(VTK_HEXAHEDRON, 8, hexIds);
+
+  auto property = HueRampProperty(0.3, 0.9, 0.8, 0.3);
+  View view;
+  view.Size = 64;
+  view.Camera->SetPosition(2.0, -1.5, 2.5);
+  view.Camera->SetFocalPoint(0.5, 0.5, 0.3);
+  view.Camera->SetViewUp(0, 0, 1);
+  view.Camera->SetClippingRange(0.5, 10);
+  vtkNew<vtkBezierVolumeMapper> mb, mh;
+  mb->SetInputData(bezierCell);
+  mh->SetInputData(hex);
+  vtkNew<vtkFloatArray> a, b;
+  CHECK(Render(mb, property, view, a) && Render(mh, property, view, b), "degrees: RenderImage");
+  double worst = 0.0, sum = 0.0;
+  for (vtkIdType i = 0; i < a->GetNumberOfValues(); ++i)
+  {
+    worst = std::max(worst, double(std::fabs(a->GetValue(i) - b->GetValue(i))));
+    sum += a->GetValue(i);
+  }
+  CHECK(sum > 10.0 && worst < 1e-3,
+    "degrees (1, 2, 3) vs VTK_HEXAHEDRON: differ by " << worst << " (image sum " << sum << ")");
+  CHECK(mb->GetNumberOfCellsRendered() == 1, "the Bezier cell was not rendered");
+
+  vtkNew<vtkVolumeProperty> grey;
+  vtkNew<vtkPiecewiseFunction> ramp, opacity;
+  ramp->AddPoint(0.3, 0.2);
+  ramp->AddPoint(0.9, 1.0);
+  opacity->AddPoint(0.3, 0.5);
+  opacity->AddPoint(0.9, 0.5);
+  grey->SetColor(ramp);
+  grey->SetScalarOpacity(opacity);
+  CHECK(Render(mh, grey, view, a), "grey: RenderImage");
+  int coloured = 0, lit = 0;
+  for (vtkIdType i = 0; i < a->GetNumberOfTuples(); ++i)
+  {
+    const float* p = a->GetPointer(4 * i);
+    lit += p[3] > 0.01f;
+    coloured += std::fabs(p[0] - p[1]) > 1e-6f || std::fabs(p[1] - p[2]) > 1e-6f;
+  }
+  CHECK(lit > 100 && coloured == 0, "grey: " << coloured << " of " << lit << " pixels not grey");
 }
 
 // 2. The homogeneous warped slab, Physical mode, perspective from the top.
@@ -256,6 +381,40 @@ void TestPerLayerCell()
     }
   CHECK(covered > 100 && exact == covered,
     "PerLayer: " << exact << " of " << covered << " pixels at alpha_voxel 0.4");
+
+  // The paper's non-linear transfer function: a 2 x 2 x 2-cell box (m = 2), Gamma 2, so
+  // N = 2 ln 2 and a ray through two cells gets 1 - (1 - a)^(2 / N).
+  vtkNew<vtkStructuredGrid> box;
+  box->SetDimensions(3, 3, 3);
+  vtkNew<vtkPoints> boxPoints;
+  vtkNew<vtkDoubleArray> boxScalars;
+  for (int k = 0; k < 3; ++k)
+    for (int j = 0; j < 3; ++j)
+      for (int i = 0; i < 3; ++i)
+      {
+        boxPoints->InsertNextPoint(0.2 + 0.3 * i, 0.2 + 0.3 * j, 0.15 * k);
+        boxScalars->InsertNextValue(1.0);
+      }
+  box->SetPoints(boxPoints);
+  box->GetPointData()->SetScalars(boxScalars);
+  mapper->SetInputData(box);
+  mapper->UseThicknessCorrectionOn();
+  mapper->SetGamma(2.0);
+  CHECK(Render(mapper, property, view, rgba), "thickness: RenderImage failed");
+  const double expect = 1.0 - std::pow(1.0 - 0.4, 2.0 / (2.0 * std::log(2.0)));
+  covered = exact = 0;
+  for (int y = 0; y < view.Size; ++y)
+    for (int x = 0; x < view.Size; ++x)
+    {
+      const double wx = 0.5 + (2.0 * (x + 0.5) / view.Size - 1.0) * 0.6;
+      const double wy = 0.5 + (2.0 * (y + 0.5) / view.Size - 1.0) * 0.6;
+      if (wx < 0.25 || wx > 0.75 || wy < 0.25 || wy > 0.75)
+        continue;
+      ++covered;
+      exact += std::fabs(rgba->GetComponent(y * view.Size + x, 3) - expect) < 1e-4;
+    }
+  CHECK(covered > 100 && exact == covered,
+    "thickness correction: " << exact << " of " << covered << " pixels at " << expect);
 }
 
 // 5. Progress is reported, and an abort requested from a progress observer stops the render.
@@ -291,6 +450,14 @@ void TestProgressAndAbort()
   vtkNew<vtkBezierVolumeMapper> mapper;
   mapper->SetInputConnection(source->GetOutputPort());
   mapper->Update();
+  int starts = 0, ends = 0;
+  vtkNew<vtkCallbackCommand> onStart, onEnd;
+  onStart->SetClientData(&starts);
+  onEnd->SetClientData(&ends);
+  onStart->SetCallback([](vtkObject*, unsigned long, void* n, void*) { ++*static_cast<int*>(n); });
+  onEnd->SetCallback([](vtkObject*, unsigned long, void* n, void*) { ++*static_cast<int*>(n); });
+  mapper->AddObserver(vtkCommand::VolumeMapperRenderStartEvent, onStart);
+  mapper->AddObserver(vtkCommand::VolumeMapperRenderEndEvent, onEnd);
   vtkNew<Aborter> progress;
   mapper->AddObserver(vtkCommand::ProgressEvent, progress);
   vtkNew<vtkFloatArray> rgba;
@@ -298,6 +465,7 @@ void TestProgressAndAbort()
   CHECK(progress->Calls >= 5 && progress->Monotone && progress->Last == 1.0,
     "progress: " << progress->Calls << " calls, last " << progress->Last);
   const vtkIdType full = mapper->GetNumberOfCellsRendered();
+  CHECK(starts == 1 && ends == 1, "render events: " << starts << " starts, " << ends << " ends");
   // Memory linear in the input and small: bytes of mapper state per cell of a 11^3-cell grid.
   const double perCell = double(mapper->GetStateMemorySize()) / 1331.0;
   std::cout << "mapper state: " << perCell << " bytes per cell (structured input)\n";
@@ -422,6 +590,7 @@ void TestBadInput()
 int TestBezierVolumeMapperNumbers(int, char*[])
 {
   TestStructuredEqualsBezier();
+  TestDegreesAndGrey();
   TestSlab();
   TestPerLayerCell();
   TestBadInput();
