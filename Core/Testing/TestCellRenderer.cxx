@@ -69,16 +69,17 @@ bv::TransferFunctionTable Constant(double alpha)
   return tf;
 }
 
-void RenderSlab(bv::OpacityMode mode, bv::Frame& frame, bv::RenderStatistics& stats)
+void RenderSlab(bv::OpacityMode mode, bv::Frame& frame, bv::RenderStatistics& stats,
+  double alpha = Alpha, double unitDistance = UnitDistance)
 {
   const int dims[3] = { N, N, N };
   bv::RenderSettings settings;
   settings.Opacity = mode;
-  settings.UnitDistance = UnitDistance;
+  settings.UnitDistance = unitDistance;
   bv::CellRenderer renderer;
   std::vector<double> ctrl(64 * 4), scratch;
   auto ok = [](int, int, int) { return true; };
-  const bv::TransferFunctionTable tf = Constant(Alpha);
+  const bv::TransferFunctionTable tf = Constant(alpha);
   // Front to back: the eye is above (+z), so the top layer of cells first.
   for (int ck = N - 2; ck >= 0; --ck)
     for (int cj = 0; cj < N - 1; ++cj)
@@ -242,8 +243,29 @@ void TestSingleCell()
 }
 } // namespace
 
+// Early termination: in a nearly opaque slab, pixels stop taking segments once saturated
+// (the cells behind are culled or their segments hidden), and stay below full opacity.
+void TestEarlyTermination()
+{
+  bv::Frame frame;
+  SetupTopCamera(frame, 64, true);
+  bv::RenderStatistics stats;
+  RenderSlab(bv::OpacityMode::Physical, frame, stats, 0.9, 0.02);
+  int saturated = 0;
+  float hi = 0.f;
+  for (const bv::Pixel& p : frame.Color)
+  {
+    saturated += p.Saturated();
+    hi = std::max(hi, p.A);
+  }
+  BV_CHECK(saturated > 1000, "only %d saturated pixels", saturated);
+  BV_CHECK(stats.Culled + stats.Hidden > 0, "nothing skipped behind saturated pixels");
+  BV_CHECK(hi <= 1.f, "opacity above 1: %.6f", hi);
+}
+
 int main()
 {
+  TestEarlyTermination();
   TestRasterizerWatertight();
   for (bool parallel : { true, false })
     for (bool cut : { false, true })
