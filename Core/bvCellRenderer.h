@@ -244,30 +244,12 @@ public:
     ++stats.Cells;
 
     // 3. Orientation: w is the axis most along the view ray, sheet 0 nearest the viewer.
-    glm::dvec3 centre(0.0);
-    for (int i = 0; i < 64; ++i)
-      centre += viewPos[i];
-    centre /= 64.0;
-    const glm::dvec3 ray =
-      frame.Parallel || glm::length(centre) == 0.0 ? glm::dvec3(0, 0, -1) : glm::normalize(centre);
-    double along[3];
-    for (int axis = 0; axis < 3; ++axis)
-    {
-      glm::dvec3 e(0.0);
-      for (int j = 0; j < 4; ++j)
-        for (int k = 0; k < 4; ++k)
-          e += viewPos[AxisIndex(axis, 3, j, k)] - viewPos[AxisIndex(axis, 0, j, k)];
-      const double len = glm::length(e);
-      along[axis] = len > 0.0 ? glm::dot(e, ray) / len : 0.0;
-    }
-    int w = 0;
-    for (int axis = 1; axis < 3; ++axis)
-      if (std::fabs(along[axis]) > std::fabs(along[w]))
-        w = axis;
+    bool away = true;
+    const int w = SheetAxis(viewPos, frame.Parallel, away);
     const int u = w == 0 ? 1 : 0;
     const int v = 3 - u - w;
     const int axes[3] = { u, v, w };
-    const bool flip[3] = { false, false, along[w] < 0.0 };
+    const bool flip[3] = { false, false, !away };
     double oc[64 * NC];
     PermuteSolid(cp, NC, axes, flip, oc);
     for (int i = 0; i < 64; ++i)
@@ -387,6 +369,37 @@ public:
           composite(l, x, y, prev, exit);
       }
     return true;
+  }
+
+  /**
+   * The sheet axis of a cell from its 64 control points in view coordinates: the parametric
+   * axis most along the view ray through the cell's centre (the mean control point; -z in
+   * parallel projection). away is true when that axis runs from the viewer away.
+   */
+  static int SheetAxis(const glm::dvec3* viewPos, bool parallel, bool& away)
+  {
+    glm::dvec3 centre(0.0);
+    for (int i = 0; i < 64; ++i)
+      centre += viewPos[i];
+    centre /= 64.0;
+    const glm::dvec3 ray =
+      parallel || glm::length(centre) == 0.0 ? glm::dvec3(0, 0, -1) : glm::normalize(centre);
+    double along[3];
+    for (int axis = 0; axis < 3; ++axis)
+    {
+      glm::dvec3 e(0.0);
+      for (int j = 0; j < 4; ++j)
+        for (int k = 0; k < 4; ++k)
+          e += viewPos[AxisIndex(axis, 3, j, k)] - viewPos[AxisIndex(axis, 0, j, k)];
+      const double len = glm::length(e);
+      along[axis] = len > 0.0 ? glm::dot(e, ray) / len : 0.0;
+    }
+    int w = 0;
+    for (int axis = 1; axis < 3; ++axis)
+      if (std::fabs(along[axis]) > std::fabs(along[w]))
+        w = axis;
+    away = !(along[w] < 0.0);
+    return w;
   }
 
   /**
