@@ -17,19 +17,23 @@
  * limit; the reference does not apply to it.
  *
  * Per pixel and cell (rays and cells in view coordinates, t the length along the ray):
- * - the ray is clipped to the box of the cell's control points (their convex hull holds the
- *   cell), to the near plane and to the opaque depth;
- * - it is sampled at 9 points and each is mapped back to parameters (u, v, w) by Newton's method,
+ * - a strongly curved cell is first split by de Casteljau subdivision into pieces that bend
+ *   little (SplitReferenceCell), so that the inversion below is well posed from anywhere in a
+ *   piece's box; the pieces share their faces exactly;
+ * - the ray is clipped to the box of the piece's control points (their convex hull holds the
+ *   piece), to the near plane and to the opaque depth;
+ * - it is sampled at 5 points and each is mapped back to parameters (u, v, w) by Newton's method,
  *   seeded from the previous sample (continuation along the ray) and, where that fails, from the
  *   27 points {0, 1/2, 1}^3; a point is inside when its parameters lie in [0, 1]^3;
  * - a change from outside to inside between samples is located by Illinois regula falsi on the
  *   outside measure g = max(-u, u - 1, -v, v - 1, -w, w - 1) to CrossingTolerance; a sample
- *   outside whose g is a local minimum below 1/4 is refined by golden-section search for a ray
- *   that grazes the cell between samples;
+ *   outside whose g is a local minimum below 1/4 (and not bounded above 0 by the lines through
+ *   its neighbours, g being close to convex on a flat piece) is refined by golden-section search
+ *   for a ray that grazes the cell between samples, to GrazingResolution;
  * - the pixel's intervals of all cells are sorted by their entry and composited front to back;
  *   each is cut into pieces, each piece composited with the transfer function at its midpoint;
  *   a piece is halved until one piece and its two halves agree to Tolerance * length /
- *   ReferenceLength and the data changes across it by at most four table entries.
+ *   ReferenceLength and the data changes across it by at most 16 table entries.
  * Where cells overlap (a ray running within a shared face, a grid folding over itself) the ray
  * is integrated once, through the cell it entered first; the forward-difference renderer
  * composites every cell, so folds are where the two differ by design.
@@ -70,6 +74,7 @@ struct ReferenceCell
   glm::dvec3 Lo{ 0.0 }, Hi{ 0.0 }; ///< box of the control points
   PixelRect Box;                   ///< screen box (CellRenderer::CellBounds)
   int SheetAxis = 2;               ///< PerLayer's parametric axis
+  double AxisScale = 1.0;          ///< extent along SheetAxis within the parent cell
   double Scale = 1.0;              ///< box diagonal
 
   /// From 64 control points of 4 channels in world coordinates. False when one is not finite.
@@ -99,6 +104,99 @@ struct ReferenceCell
   }
 };
 
+/**
+ * How far a solid bends along axis: the largest distance of a row's inner control points from
+ * the positions 1/3 and 2/3 along the chord between its ends (0 for a map affine along axis),
+ * over the 16 rows. Geometry channels 0-2 of 4.
+ */
+inline double SolidBend(const double* ctrl, int axis)
+{
+  double bend = 0.0;
+  for (int j = 0; j < 4; ++j)
+    for (int k = 0; k < 4; ++k)
+    {
+      glm::dvec3 p[4];
+      for (int i = 0; i < 4; ++i)
+      {
+        const double* c = ctrl + 4 * AxisIndex(axis, i, j, k);
+        p[i] = glm::dvec3(c[0], c[1], c[2]);
+      }
+      bend = std::max(bend, glm::length(p[1] - (2.0 * p[0] + p[3]) / 3.0));
+      bend = std::max(bend, glm::length(p[2] - (p[0] + 2.0 * p[3]) / 3.0));
+    }
+  return bend;
+}
+
+/**
+ * Appends to out the reference cells of one cell (64 control points of 4 channels, world
+ * coordinates): the cell split in halves by de Casteljau subdivision, along the axis that bends
+ * most, until every piece bends by at most flatness times its size (or maxSplits halvings), so
+ * that Newton's method inverts each piece from anywhere in its box. The pieces share their faces'
+ * control points exactly and keep the parent's sheet axis. False when a control point is not
+ * finite.
+ */
+inline bool SplitReferenceCell(const double* ctrl, const Frame& frame,
+  std::vector<ReferenceCell>& out, double flatness = 0.03, int maxSplits = 9)
+{
+  for (int i = 0; i < 256; ++i)
+    if (!std::isfinite(ctrl[i]))
+      return false;
+  glm::dvec3 view[64];
+  for (int i = 0; i < 64; ++i)
+    view[i] = glm::dvec3(
+      frame.WorldToView * glm::dvec4(ctrl[4 * i], ctrl[4 * i + 1], ctrl[4 * i + 2], 1.0));
+  bool away = true;
+  const int axis = CellRenderer::SheetAxis(view, frame.Parallel, away);
+  struct Piece
+  {
+    std::array<double, 256> C;
+    double Extent; // along the sheet axis, in the parent's parameters
+    int Splits;
+  };
+  std::vector<Piece> stack;
+  stack.push_back(Piece{ {}, 1.0, 0 });
+  std::copy(ctrl, ctrl + 256, stack.back().C.begin());
+  while (!stack.empty())
+  {
+    Piece piece = stack.back();
+    stack.pop_back();
+    glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-lo);
+    for (int i = 0; i < 64; ++i)
+    {
+      const glm::dvec3 q(piece.C[4 * i], piece.C[4 * i + 1], piece.C[4 * i + 2]);
+      lo = glm::min(lo, q);
+      hi = glm::max(hi, q);
+    }
+    const double size = glm::length(hi - lo);
+    int worst = 0;
+    double bend[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      bend[a] = SolidBend(piece.C.data(), a);
+      if (bend[a] > bend[worst])
+        worst = a;
+    }
+    if (piece.Splits >= maxSplits || !(bend[worst] > flatness * size))
+    {
+      out.emplace_back();
+      if (!out.back().Set(piece.C.data(), frame))
+      {
+        out.pop_back();
+        return false;
+      }
+      out.back().SheetAxis = axis;
+      out.back().AxisScale = piece.Extent;
+      continue;
+    }
+    Piece lower{ {}, piece.Extent * (worst == axis ? 0.5 : 1.0), piece.Splits + 1 };
+    Piece upper = lower;
+    SubdivideSolid(piece.C.data(), 4, worst, 0.5, lower.C.data(), upper.C.data());
+    stack.push_back(upper);
+    stack.push_back(lower);
+  }
+  return true;
+}
+
 class ReferenceRenderer
 {
 public:
@@ -124,6 +222,10 @@ public:
 
   /// Absolute length tolerance of the located cell entries and exits, relative to cell size.
   static constexpr double CrossingTolerance = 1e-10;
+
+  /// Golden-section searches for grazing rays stop at this length, relative to the piece's size:
+  /// a ray inside a piece for less than that between two samples may be missed.
+  static constexpr double GrazingResolution = 1e-3;
 
   /// The ray of pixel (x, y) of frame, in view coordinates.
   static Ray PixelRay(const Frame& frame, const glm::dmat4& clipToView, int x, int y)
@@ -158,6 +260,49 @@ public:
   }
 
   /**
+   * Value and parametric derivatives of the 4 channels at p: EvaluateSolidDerivatives
+   * factorised axis by axis (768 multiply-adds instead of 1280; the inner loop of the reference).
+   */
+  static void Evaluate(const double* ctrl, const glm::dvec3& p, double out[4], double du[4],
+    double dv[4], double dw[4])
+  {
+    double bu[4], dbu[4], bv_[4], dbv[4], bw[4], dbw[4];
+    CubicBasis(p.x, bu, dbu);
+    CubicBasis(p.y, bv_, dbv);
+    CubicBasis(p.z, bw, dbw);
+    for (int ch = 0; ch < 4; ++ch)
+      out[ch] = du[ch] = dv[ch] = dw[ch] = 0.0;
+    for (int c = 0; c < 4; ++c)
+    {
+      double s[4] = { 0, 0, 0, 0 }, su[4] = { 0, 0, 0, 0 }, sv[4] = { 0, 0, 0, 0 };
+      for (int b = 0; b < 4; ++b)
+      {
+        double r[4] = { 0, 0, 0, 0 }, ru[4] = { 0, 0, 0, 0 };
+        const double* row = ctrl + 4 * (4 * b + 16 * c);
+        for (int a = 0; a < 4; ++a)
+          for (int ch = 0; ch < 4; ++ch)
+          {
+            r[ch] += bu[a] * row[4 * a + ch];
+            ru[ch] += dbu[a] * row[4 * a + ch];
+          }
+        for (int ch = 0; ch < 4; ++ch)
+        {
+          s[ch] += bv_[b] * r[ch];
+          su[ch] += bv_[b] * ru[ch];
+          sv[ch] += dbv[b] * r[ch];
+        }
+      }
+      for (int ch = 0; ch < 4; ++ch)
+      {
+        out[ch] += bw[c] * s[ch];
+        du[ch] += bw[c] * su[ch];
+        dv[ch] += bw[c] * sv[ch];
+        dw[ch] += dbw[c] * s[ch];
+      }
+    }
+  }
+
+  /**
    * Solves X(p) = x for the parameters p of the cell's map by damped Newton iteration from p.
    * On success p holds the solution (|X(p) - x| <= tol) and s the data there. Fails on a
    * singular Jacobian, when the iterate leaves [-2, 3]^3 or after 40 iterations.
@@ -167,7 +312,7 @@ public:
     for (int it = 0; it < 40; ++it)
     {
       double out[4], du[4], dv[4], dw[4];
-      EvaluateSolidDerivatives(ctrl, 4, p.x, p.y, p.z, out, du, dv, dw);
+      Evaluate(ctrl, p, out, du, dv, dw);
       const glm::dvec3 r = x - glm::dvec3(out[0], out[1], out[2]);
       s = out[3];
       if (glm::length(r) <= tol)
@@ -218,7 +363,7 @@ public:
     if (!(hi > lo))
       return 0;
     Tracker tr{ cell, ray, 0 };
-    constexpr int K = 8;
+    constexpr int K = 4;
     std::vector<RayPoint> pts;
     pts.reserve(2 * K + 2);
     glm::dvec3 seed(0.5);
@@ -236,6 +381,31 @@ public:
       const double before = i > 0 ? pts[i - 1].G : std::numeric_limits<double>::infinity();
       const double after = i < K ? pts[i + 1].G : std::numeric_limits<double>::infinity();
       if (m.Inside() || !(m.G < 0.25) || !(m.G < before) || !(m.G <= after))
+        continue;
+      // A piece bends little, so g is close to convex along the ray: below the lines through
+      // the samples on either side, extended towards m. Skip when those bound g well above 0.
+      double bound = -std::numeric_limits<double>::infinity();
+      auto line = [&](int p, int q, double t)
+      { return pts[p].G + (pts[q].G - pts[p].G) * (t - pts[p].T) / (pts[q].T - pts[p].T); };
+      const bool left = i >= 2 && std::isfinite(pts[i - 2].G) && std::isfinite(pts[i - 1].G);
+      const bool right = i + 2 <= K && std::isfinite(pts[i + 2].G) && std::isfinite(pts[i + 1].G);
+      if (left && right)
+      {
+        // The two outer lines meet above [t_(i-1), t_(i+1)] at the lowest value convexity allows.
+        const double sl = (pts[i - 1].G - pts[i - 2].G) / (pts[i - 1].T - pts[i - 2].T);
+        const double sr = (pts[i + 2].G - pts[i + 1].G) / (pts[i + 2].T - pts[i + 1].T);
+        if (sr > sl)
+        {
+          const double t =
+            (pts[i + 1].G - pts[i - 1].G + sl * pts[i - 1].T - sr * pts[i + 1].T) / (sl - sr);
+          bound = line(i - 2, i - 1, std::min(std::max(t, pts[i - 1].T), pts[i + 1].T));
+        }
+      }
+      else if (i == 0 && right)
+        bound = line(i + 1, i + 2, pts[0].T);
+      else if (i == K && left)
+        bound = line(i - 2, i - 1, pts[K].T);
+      if (bound > 0.02)
         continue;
       const RayPoint best = tr.Graze(pts[std::max(i - 1, 0)], m, pts[std::min(i + 1, K)]);
       if (best.Inside())
@@ -459,7 +629,7 @@ private:
       double lo = a.T, hi = c.T;
       RayPoint best = m;
       RayPoint x1 = this->At(hi - phi * (hi - lo), m.P), x2 = this->At(lo + phi * (hi - lo), m.P);
-      for (int it = 0; it < 40 && hi - lo > CrossingTolerance * this->Cell.Scale; ++it)
+      for (int it = 0; it < 40 && hi - lo > GrazingResolution * this->Cell.Scale; ++it)
       {
         if (x1.G < best.G)
           best = x1;
@@ -499,12 +669,12 @@ private:
 
   /// One piece a -> b composited with the transfer function at its midpoint m.
   static Accumulator Piece(const RayPoint& a, const RayPoint& m, const RayPoint& b, int axis,
-    const TransferFunctionTable& tf, const ReferenceSettings& settings)
+    double axisScale, const TransferFunctionTable& tf, const ReferenceSettings& settings)
   {
     float c[5];
     tf.Lookup(m.S, c);
     const double exponent = settings.Opacity == OpacityMode::PerLayer
-      ? c[4] * std::fabs(b.P[axis] - a.P[axis]) / settings.Thickness
+      ? c[4] * std::fabs(b.P[axis] - a.P[axis]) * axisScale / settings.Thickness
       : c[4] * (b.T - a.T) / settings.UnitDistance;
     const double alpha = -std::expm1(exponent);
     return Accumulator{ c[0] * alpha, c[1] * alpha, c[2] * alpha, alpha };
@@ -515,7 +685,7 @@ private:
   {
     const RayPoint m = tr.Between(iv.A, iv.B, 0.5 * (iv.A.T + iv.B.T));
     const double entry = (tf.GetRangeMax() - tf.GetRangeMin()) / (tf.GetSize() - 1);
-    this->Refine(tr, iv.A, m, iv.B, 0, 4.0 * entry, tf, settings, acc, stats);
+    this->Refine(tr, iv.A, m, iv.B, 0, 16.0 * entry, tf, settings, acc, stats);
   }
 
   void Refine(Tracker& tr, const RayPoint& a, const RayPoint& m, const RayPoint& b, int depth,
@@ -523,11 +693,12 @@ private:
     Accumulator& acc, RenderStatistics& stats)
   {
     const int axis = tr.Cell.SheetAxis;
+    const double scale = tr.Cell.AxisScale;
     const RayPoint q1 = tr.Between(a, m, 0.5 * (a.T + m.T));
     const RayPoint q2 = tr.Between(m, b, 0.5 * (m.T + b.T));
-    const Accumulator one = Piece(a, m, b, axis, tf, settings);
-    Accumulator two = Piece(a, q1, m, axis, tf, settings);
-    two.Under(Piece(m, q2, b, axis, tf, settings));
+    const Accumulator one = Piece(a, m, b, axis, scale, tf, settings);
+    Accumulator two = Piece(a, q1, m, axis, scale, tf, settings);
+    two.Under(Piece(m, q2, b, axis, scale, tf, settings));
     const double err = std::max(std::max(std::fabs(one.R - two.R), std::fabs(one.G - two.G)),
       std::max(std::fabs(one.B - two.B), std::fabs(one.A - two.A)));
     const double dataStep = std::max(std::max(std::fabs(q1.S - a.S), std::fabs(m.S - q1.S)),

@@ -35,6 +35,7 @@
 #include "bvBernstein.h"
 #include "bvCellRenderer.h"
 #include "bvOpacity.h"
+#include "bvReferenceIntegrator.h"
 #include "bvVisibility.h"
 
 #include <algorithm>
@@ -145,6 +146,10 @@ public:
       ? static_cast<vtkIdType>(this->Cells[0]) * this->Cells[1] * this->Cells[2]
       : static_cast<vtkIdType>(this->CellIds.size());
   }
+
+  /// RenderMethod REFERENCE: the cells' rays integrated exactly, in row tiles.
+  bool RenderReference(vtkBezierVolumeMapper* self, const bv::TransferFunctionTable& table,
+    const bv::RenderSettings& settings, vtkRenderWindow* abortWindow);
 
   /// 64 control points (x, y, z, scalar) of renderable cell c. False when the cell is skipped.
   bool ControlPoints(vtkIdType c, bool trilinear, double beta, bool limit, double* out,
@@ -608,6 +613,10 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
   settings.Thickness =
     this->UseThicknessCorrection ? bv::NonLinearThickness(this->Gamma, in.SmallestCellCount) : 1.0;
 
+  if (this->RenderMethod == REFERENCE)
+  {
+    return in.RenderReference(this, table, settings, abortWindow);
+  }
   const bool trilinear = in.Structured && this->InterpolationMode == TRILINEAR;
   const double beta = this->Tension;
   const bool limit = this->UseMonotoneLimiter != 0;
@@ -831,6 +840,155 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
 }
 
 //------------------------------------------------------------------------------
+bool vtkBezierVolumeMapper::vtkInternals::RenderReference(vtkBezierVolumeMapper* self,
+  const bv::TransferFunctionTable& table, const bv::RenderSettings& settings,
+  vtkRenderWindow* abortWindow)
+{
+  vtkInternals& in = *this;
+  bv::Frame& frame = in.Frame;
+  const double t0 = vtkTimerLog::GetUniversalTime();
+  if (settings.Opacity == bv::OpacityMode::None)
+  {
+    vtkErrorWithObjectMacro(self,
+      "The reference renderer applies to the Physical and PerLayer opacity modes "
+      "only (None has no continuous limit); nothing rendered.");
+    return false;
+  }
+  bv::ReferenceSettings ref;
+  ref.Opacity = settings.Opacity;
+  ref.UnitDistance = settings.UnitDistance;
+  ref.Thickness = settings.Thickness;
+  ref.Tolerance = self->ReferenceTolerance;
+  const double* b = in.Input->GetBounds();
+  ref.ReferenceLength = std::max(std::hypot(b[1] - b[0], b[3] - b[2], b[5] - b[4]), 1e-300);
+  if (!std::isfinite(ref.ReferenceLength))
+  {
+    ref.ReferenceLength = 1.0;
+  }
+
+  const bool trilinear = in.Structured && self->InterpolationMode == TRILINEAR;
+  const double beta = self->Tension;
+  const bool limit = self->UseMonotoneLimiter != 0;
+  const vtkIdType ncells = in.NumberOfCells();
+  const int tileRows = 8;
+  const int tiles = (frame.Height + tileRows - 1) / tileRows;
+  bool aborted = false;
+  vtkBezierVolumeThreads::Run(self->NumberOfThreads,
+    [&]()
+    {
+      // Screen boxes, and for each row tile the cells that reach it.
+      in.Box.assign(static_cast<size_t>(ncells), CompactRect{});
+      in.Active.assign(static_cast<size_t>(ncells), 0);
+      vtkSMPThreadLocal<std::vector<double>> scratch;
+      vtkSMPTools::For(0, ncells,
+        [&](vtkIdType begin, vtkIdType end)
+        {
+          std::vector<double>& s = scratch.Local();
+          double ctrl[256];
+          for (vtkIdType c = begin; c < end; ++c)
+          {
+            double minDepth = 0.0;
+            bv::PixelRect box;
+            if (in.ControlPoints(c, trilinear, beta, limit, ctrl, s) &&
+              bv::CellRenderer::CellBounds(ctrl, frame, frame.Bounds(), box, minDepth))
+            {
+              in.Box[c] = CompactRect(box);
+              in.Active[c] = 1;
+            }
+          }
+        });
+      std::vector<std::vector<int64_t>> perTile(static_cast<size_t>(tiles));
+      vtkIdType inactive = 0;
+      for (vtkIdType c = 0; c < ncells; ++c)
+      {
+        if (!in.Active[c])
+        {
+          ++inactive;
+          continue;
+        }
+        const bv::PixelRect r = in.Box[c].Rect();
+        if (r.Empty())
+          continue;
+        for (int t = r.Y0 / tileRows; t <= (r.Y1 - 1) / tileRows && t < tiles; ++t)
+          perTile[t].push_back(c);
+      }
+      self->NumberOfCellsSkipped = inactive;
+      self->SetupTime = Milliseconds(t0);
+      self->UpdateProgress(0.05);
+
+      const double t2 = vtkTimerLog::GetUniversalTime();
+      struct Worker
+      {
+        bv::ReferenceRenderer Renderer;
+        std::vector<bv::ReferenceCell> Cells;
+        std::vector<int64_t> Local;
+        std::vector<double> Scratch;
+        bv::RenderStatistics Stats;
+      };
+      vtkSMPThreadLocal<Worker> workers;
+      std::vector<uint8_t> seen(static_cast<size_t>(ncells), 0);
+      const int chunks = std::max(1, std::min(50, tiles));
+      for (int chunk = 0; chunk < chunks && !aborted; ++chunk)
+      {
+        const int begin = tiles * chunk / chunks, end = tiles * (chunk + 1) / chunks;
+        vtkSMPTools::For(begin, end, 1,
+          [&](vtkIdType t0_, vtkIdType t1_)
+          {
+            Worker& w = workers.Local();
+            double ctrl[256];
+            for (vtkIdType t = t0_; t < t1_; ++t)
+            {
+              const std::vector<int64_t>& cand = perTile[t];
+              const int y0 = static_cast<int>(t) * tileRows;
+              const bv::PixelRect rows{ 0, y0, frame.Width, y0 + tileRows };
+              w.Cells.clear();
+              w.Local.clear();
+              for (int64_t c : cand)
+              {
+                if (in.ControlPoints(c, trilinear, beta, limit, ctrl, w.Scratch))
+                {
+                  bv::SplitReferenceCell(ctrl, frame, w.Cells);
+                }
+              }
+              for (size_t i = 0; i < w.Cells.size(); ++i)
+              {
+                if (!w.Cells[i].Box.Intersect(rows).Empty())
+                {
+                  w.Local.push_back(static_cast<int64_t>(i));
+                }
+              }
+              w.Renderer.RenderRows(
+                w.Cells, w.Local, table, ref, frame, y0, y0 + tileRows, w.Stats);
+            }
+          });
+        self->UpdateProgress(0.05 + 0.95 * (chunk + 1) / chunks);
+        if ((abortWindow && abortWindow->CheckAbortStatus()) || self->GetAbortExecute())
+        {
+          aborted = true;
+        }
+      }
+      bv::RenderStatistics total;
+      for (const Worker& w : workers)
+        total.Add(w.Stats);
+      // Cells rendered: those reaching at least one tile (RenderRows counts cell-tile pairs).
+      vtkIdType reached = 0;
+      for (int t = 0; t < tiles; ++t)
+        for (int64_t c : perTile[t])
+          if (!seen[c])
+          {
+            seen[c] = 1;
+            ++reached;
+          }
+      self->NumberOfCellsRendered = reached;
+      self->NumberOfCellsCulled = ncells - inactive - reached;
+      self->NumberOfSamples = total.Samples;
+      self->NumberOfSegmentsComposited = total.Composited;
+      self->CompositeTime = Milliseconds(t2);
+    });
+  return !aborted;
+}
+
+//------------------------------------------------------------------------------
 int vtkBezierVolumeMapper::RenderImage(vtkVolumeProperty* property, vtkMatrix4x4* worldToView,
   vtkMatrix4x4* projection, int width, int height, vtkFloatArray* rgba, vtkFloatArray* depth,
   vtkFloatArray* opaqueDepth)
@@ -839,6 +997,10 @@ int vtkBezierVolumeMapper::RenderImage(vtkVolumeProperty* property, vtkMatrix4x4
   {
     vtkErrorMacro("RenderImage needs both matrices and a positive image size.");
     return 0;
+  }
+  if (this->GetNumberOfInputConnections(0) > 0)
+  {
+    this->Update(); // a window's render updates the input through the volume's bounds
   }
   bv::Frame& frame = this->Internals->Frame;
   frame.Setup(width, height, ToGlm(worldToView), ToGlm(projection));
@@ -1000,6 +1162,10 @@ void vtkBezierVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
      << "\n";
   os << indent << "UseThicknessCorrection: " << this->UseThicknessCorrection << "\n";
   os << indent << "Gamma: " << this->Gamma << "\n";
+  os << indent
+     << "RenderMethod: " << (this->RenderMethod == REFERENCE ? "Reference" : "ForwardDifferences")
+     << "\n";
+  os << indent << "ReferenceTolerance: " << this->ReferenceTolerance << "\n";
   os << indent << "SortMode: " << (this->SortMode == SORT_MIN_Z ? "MinZ" : "Topological") << "\n";
   os << indent << "VectorMode: " << (this->VectorMode == MAGNITUDE ? "Magnitude" : "Component")
      << "\n";

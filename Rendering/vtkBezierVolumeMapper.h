@@ -44,6 +44,13 @@
  * threads (screen bands, each composited in visibility order), reports progress and stops when
  * the render window asks to abort.
  *
+ * RenderMethod REFERENCE replaces the forward differences by the reference renderer
+ * (bvReferenceIntegrator.h): per pixel, the ray's exact intervals inside every cell by Newton
+ * inversion of the cell's map and an adaptive integration of the emission-absorption model to
+ * ReferenceTolerance, with the same tables and opacity conventions (PHYSICAL and PER_LAYER;
+ * NONE has no continuous limit and renders nothing with an error). It is slow (seconds to
+ * minutes) and exists to measure the forward differences' image error.
+ *
  * RenderImage() runs the same renderer without any window: camera matrices and a viewport in,
  * float RGBA and depth out.
  *
@@ -82,6 +89,11 @@ public:
     PHYSICAL = 0,
     PER_LAYER = 1,
     NONE = 2
+  };
+  enum RenderMethods
+  {
+    FORWARD_DIFFERENCES = 0,
+    REFERENCE = 1
   };
   enum SortModes
   {
@@ -169,6 +181,26 @@ public:
    */
   vtkSetClampMacro(Gamma, double, 0.01, 100.0);
   vtkGetMacro(Gamma, double);
+  ///@}
+
+  ///@{
+  /**
+   * FORWARD_DIFFERENCES (default): the paper's renderer; REFERENCE: the slow exact reference
+   * renderer (see the class description).
+   */
+  vtkSetClampMacro(RenderMethod, int, FORWARD_DIFFERENCES, REFERENCE);
+  vtkGetMacro(RenderMethod, int);
+  void SetRenderMethodToForwardDifferences() { this->SetRenderMethod(FORWARD_DIFFERENCES); }
+  void SetRenderMethodToReference() { this->SetRenderMethod(REFERENCE); }
+  ///@}
+
+  ///@{
+  /**
+   * REFERENCE only: integration error bound of a pixel's premultiplied RGBA for a ray the length
+   * of the volume's diagonal, in [1e-7, 0.1], default 1e-4 (0.03 of an 8-bit level).
+   */
+  vtkSetClampMacro(ReferenceTolerance, double, 1e-7, 0.1);
+  vtkGetMacro(ReferenceTolerance, double);
   ///@}
 
   ///@{
@@ -287,6 +319,8 @@ protected:
   vtkTypeBool UseThicknessCorrection = false;
   double Gamma = 1.0;
   int SortMode = SORT_TOPOLOGICAL;
+  int RenderMethod = FORWARD_DIFFERENCES;
+  double ReferenceTolerance = 1e-4;
   int VectorMode = MAGNITUDE;
   int VectorComponent = 0;
   float ImageSampleDistance = 1.0f;

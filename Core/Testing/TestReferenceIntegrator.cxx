@@ -2,7 +2,8 @@
 // The reference renderer on exact properties and closed forms:
 // - Newton inversion of a curved tricubic cell recovers random parameters;
 // - the ray intervals of an affine (rotated, scaled box) cell equal the analytic slab
-//   intersection, for rays through the middle, rays grazing a corner and rays that miss;
+//   intersection, for rays through the middle, rays grazing a corner (down to the grazing
+//   resolution) and rays that miss;
 // - on a curved cell every interval end lies on the cell's boundary and on the ray;
 // - a slab of warped non-uniform cells whose data is the height z / L, with ln(1 - a(s)) = -k s,
 //   composites in Physical mode to 1 - exp(-k l / (2 u)), l the ray's path length through the
@@ -87,13 +88,12 @@ void RenderReference(const std::vector<std::vector<double>>& ctrl,
   const bv::TransferFunctionTable& tf, const bv::ReferenceSettings& settings, bv::Frame& frame,
   bv::RenderStatistics& stats)
 {
-  std::vector<bv::ReferenceCell> cells(ctrl.size());
-  std::vector<int64_t> all;
+  std::vector<bv::ReferenceCell> cells;
   for (size_t c = 0; c < ctrl.size(); ++c)
-  {
-    BV_CHECK(cells[c].Set(ctrl[c].data(), frame), "cell %d", int(c));
+    BV_CHECK(bv::SplitReferenceCell(ctrl[c].data(), frame, cells), "cell %d", int(c));
+  std::vector<int64_t> all;
+  for (size_t c = 0; c < cells.size(); ++c)
     all.push_back(static_cast<int64_t>(c));
-  }
   bv::ReferenceRenderer ref;
   for (int y = 0; y < frame.Height; y += 7) // in row tiles, as the mapper calls it
     ref.RenderRows(cells, all, tf, settings, frame, y, y + 7, stats);
@@ -135,6 +135,20 @@ void TestInversion()
     ctrl[4 * i + 3] = bvtest::Uniform(0.0, 1.0);
   }
   double worst = 0.0;
+  for (int n = 0; n < 50; ++n) // the factorised evaluation equals the direct one
+  {
+    const glm::dvec3 p(
+      bvtest::Uniform(-0.5, 1.5), bvtest::Uniform(-0.5, 1.5), bvtest::Uniform(-0.5, 1.5));
+    double o1[4], u1[4], v1[4], w1[4], o2[4], u2[4], v2[4], w2[4];
+    bv::EvaluateSolidDerivatives(ctrl.data(), 4, p.x, p.y, p.z, o1, u1, v1, w1);
+    bv::ReferenceRenderer::Evaluate(ctrl.data(), p, o2, u2, v2, w2);
+    for (int ch = 0; ch < 4; ++ch)
+      worst = std::max(worst,
+        std::max(std::max(std::fabs(o1[ch] - o2[ch]), std::fabs(u1[ch] - u2[ch])),
+          std::max(std::fabs(v1[ch] - v2[ch]), std::fabs(w1[ch] - w2[ch]))));
+  }
+  BV_CHECK(worst < 1e-13, "factorised evaluation differs by %g", worst);
+  worst = 0.0;
   int failed = 0;
   for (int n = 0; n < 500; ++n)
   {
@@ -203,7 +217,7 @@ void TestBoxIntervals()
     }
     std::vector<bv::ReferenceRenderer::Interval> out;
     bv::ReferenceRenderer::RayIntervals(cell, 0, ray, 0.0, ray.TMax, out);
-    if (hi > lo + 1e-9)
+    if (hi > lo + 1e-3 * glm::length(cell.Hi - cell.Lo)) // GrazingResolution
     {
       ++hits;
       if (hi - lo < 0.05)
@@ -212,7 +226,7 @@ void TestBoxIntervals()
       if (out.size() == 1)
         worst = std::max(worst, std::max(std::fabs(out[0].A.T - lo), std::fabs(out[0].B.T - hi)));
     }
-    else if (hi < lo - 1e-9)
+    else if (hi < lo)
     {
       ++misses;
       BV_CHECK(out.empty(), "ray %d misses the box but has %d intervals", n, int(out.size()));
