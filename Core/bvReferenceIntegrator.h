@@ -20,11 +20,13 @@
  * - a strongly curved cell is first split by de Casteljau subdivision into pieces that bend
  *   little (SplitReferenceCell), so that the inversion below is well posed from anywhere in a
  *   piece's box; the pieces share their faces exactly;
- * - the ray is clipped to the box of the piece's control points (their convex hull holds the
- *   piece), to the near plane and to the opaque depth;
+ * - the ray is clipped to the box of the piece's control points and to three slabs along its
+ *   edge directions (their convex hull holds the piece), to the near plane and to the opaque
+ *   depth;
  * - it is sampled at 5 points and each is mapped back to parameters (u, v, w) by Newton's method,
- *   seeded from the previous sample (continuation along the ray) and, where that fails, from the
- *   27 points {0, 1/2, 1}^3; a point is inside when its parameters lie in [0, 1]^3;
+ *   seeded from the previous sample clamped into the cell (continuation along the ray) and,
+ *   where that fails, from the centre and the corners; a point is inside when its parameters
+ *   lie in [0, 1]^3;
  * - a change from outside to inside between samples is located by Illinois regula falsi on the
  *   outside measure g = max(-u, u - 1, -v, v - 1, -w, w - 1) to CrossingTolerance; a sample
  *   outside whose g is a local minimum below 1/4 (and not bounded above 0 by the lines through
@@ -76,6 +78,11 @@ struct ReferenceCell
   int SheetAxis = 2;               ///< PerLayer's parametric axis
   double AxisScale = 1.0;          ///< extent along SheetAxis within the parent cell
   double Scale = 1.0;              ///< box diagonal
+  /// Three more slabs holding the control points: normals of the parallelepiped spanned by the
+  /// cell's mean edge directions, and the control points' range along each (tight for thin,
+  /// sheared cells whose axis-aligned box is mostly empty).
+  glm::dvec3 SlabNormal[3];
+  double SlabLo[3] = { 0, 0, 0 }, SlabHi[3] = { 0, 0, 0 };
 
   /// From 64 control points of 4 channels in world coordinates. False when one is not finite.
   bool Set(const double* ctrl, const Frame& frame)
@@ -100,6 +107,28 @@ struct ReferenceCell
     bool away = true;
     this->SheetAxis = CellRenderer::SheetAxis(view, frame.Parallel, away);
     this->Scale = std::max(glm::length(this->Hi - this->Lo), 1e-300);
+    glm::dvec3 edge[3];
+    for (int axis = 0; axis < 3; ++axis)
+    {
+      edge[axis] = glm::dvec3(0.0);
+      for (int j = 0; j < 4; ++j)
+        for (int k = 0; k < 4; ++k)
+          edge[axis] += view[AxisIndex(axis, 3, j, k)] - view[AxisIndex(axis, 0, j, k)];
+    }
+    for (int axis = 0; axis < 3; ++axis)
+    {
+      glm::dvec3 n = glm::cross(edge[(axis + 1) % 3], edge[(axis + 2) % 3]);
+      const double len = glm::length(n);
+      this->SlabNormal[axis] = len > 0.0 && std::isfinite(len) ? n / len : glm::dvec3(0.0);
+      this->SlabLo[axis] = std::numeric_limits<double>::infinity();
+      this->SlabHi[axis] = -this->SlabLo[axis];
+      for (int i = 0; i < 64; ++i)
+      {
+        const double d = glm::dot(this->SlabNormal[axis], view[i]);
+        this->SlabLo[axis] = std::min(this->SlabLo[axis], d);
+        this->SlabHi[axis] = std::max(this->SlabHi[axis], d);
+      }
+    }
     return std::isfinite(this->Scale);
   }
 };
@@ -342,23 +371,33 @@ public:
   static long long RayIntervals(const ReferenceCell& cell, int64_t c, const Ray& ray, double t0,
     double t1, std::vector<Interval>& out)
   {
-    // Clip to the control points' box.
+    // Clip to the control points' box and their three edge-aligned slabs.
     double lo = t0, hi = t1;
-    for (int k = 0; k < 3; ++k)
+    const double pad = 1e-9 * cell.Scale;
+    auto slab = [&](const glm::dvec3& n, double a, double b)
     {
-      const double pad = 1e-9 * cell.Scale;
-      const double a = cell.Lo[k] - pad, b = cell.Hi[k] + pad;
-      if (ray.D[k] == 0.0)
+      const double o = glm::dot(n, ray.O), d = glm::dot(n, ray.D);
+      a -= pad;
+      b += pad;
+      if (d == 0.0)
       {
-        if (ray.O[k] < a || ray.O[k] > b)
-          return 0;
-        continue;
+        if (o < a || o > b)
+          hi = -std::numeric_limits<double>::infinity();
+        return;
       }
-      double ta = (a - ray.O[k]) / ray.D[k], tb = (b - ray.O[k]) / ray.D[k];
+      double ta = (a - o) / d, tb = (b - o) / d;
       if (ta > tb)
         std::swap(ta, tb);
       lo = std::max(lo, ta);
       hi = std::min(hi, tb);
+    };
+    for (int k = 0; k < 3; ++k)
+    {
+      glm::dvec3 axis(0.0);
+      axis[k] = 1.0;
+      slab(axis, cell.Lo[k], cell.Hi[k]);
+      if (glm::dot(cell.SlabNormal[k], cell.SlabNormal[k]) > 0.0)
+        slab(cell.SlabNormal[k], cell.SlabLo[k], cell.SlabHi[k]);
     }
     if (!(hi > lo))
       return 0;
@@ -545,29 +584,22 @@ private:
       const glm::dvec3 x = this->R.O + t * this->R.D;
       const double tol = 1e-12 * this->Cell.Scale +
         1e-15 * std::max(std::fabs(x.x), std::max(std::fabs(x.y), std::fabs(x.z)));
-      glm::dvec3 p = seed;
+      // From the seed (the previous point on the ray) clamped into the cell: for a flat piece
+      // Newton converges from anywhere in the cell to any point inside it. Where it fails, once
+      // more from the centre and the eight corners.
       double s = 0.0;
-      if (ReferenceRenderer::Invert(this->Cell.Ctrl.data(), x, tol, p, s))
+      for (int attempt = 0; attempt < 10; ++attempt)
       {
-        rp.P = p;
-        rp.S = s;
-        rp.G = Outside(p);
-      }
-      if (std::isfinite(rp.G))
-        return rp;
-      // Newton failed (a singular or diverging iteration): restart from the 27 points
-      // {0, 1/2, 1}^3 and keep the solution nearest the cell.
-      for (int i = 0; i < 27 && !rp.Inside(); ++i)
-      {
-        glm::dvec3 q(0.5 * (i % 3), 0.5 * ((i / 3) % 3), 0.5 * (i / 9));
-        if (!ReferenceRenderer::Invert(this->Cell.Ctrl.data(), x, tol, q, s))
-          continue;
-        const double g = Outside(q);
-        if (g < rp.G)
+        glm::dvec3 p = attempt == 0 ? glm::clamp(seed, glm::dvec3(0.0), glm::dvec3(1.0))
+          : attempt == 1
+          ? glm::dvec3(0.5)
+          : glm::dvec3((attempt - 2) & 1, ((attempt - 2) >> 1) & 1, ((attempt - 2) >> 2) & 1);
+        if (ReferenceRenderer::Invert(this->Cell.Ctrl.data(), x, tol, p, s))
         {
-          rp.P = q;
+          rp.P = p;
           rp.S = s;
-          rp.G = g;
+          rp.G = Outside(p);
+          break;
         }
       }
       return rp;
