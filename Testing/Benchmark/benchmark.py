@@ -10,8 +10,8 @@ frames, each after a 1 degree camera turn), peak memory added (VmHWM after minus
 building the pipeline), and this mapper's render statistics. Writes results.json, results.md
 (also printed) and steady_vs_cells.png (log-log) into --out-dir.
 
-The image error against an exact reference integrator (accuracy issue) is not measured yet:
-the reference does not exist yet, so that column is absent.
+The image error of every contender against the reference renderer is measured by
+Testing/Accuracy/accuracy.py (it takes minutes per image, too long to repeat here).
 """
 import argparse
 import json
@@ -25,14 +25,10 @@ import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
-SCENES = {
-    "bluntfin": ("bluntfinxyz.bin", "bluntfinq.bin"),
-    "comb": ("combxyz.bin", "combq.bin"),
-    "post": ("postxyz.bin", "postq.bin"),
-    "warped32": 33, "warped64": 65, "warped128": 129,
-}
-CONTENDERS = ["bezier-tricubic", "bezier-trilinear", "bezier-cells-tricubic",
-              "projected-tetra", "zsweep", "raycast", "resample-gpu"]
+sys.path.insert(0, HERE)
+import bv_contenders  # noqa: E402
+
+CONTENDERS = bv_contenders.OURS + bv_contenders.VTK_PATHS
 DEFAULT_CONTENDERS = CONTENDERS
 
 
@@ -45,114 +41,24 @@ def memory_kb(key):
 
 
 def worker(scene, contender, size, data_dir):
-    sys.path[:0] = [os.path.join(ROOT, "build", "lib", "python3.11", "site-packages")]
-    import bezier_volume  # noqa: F401
-    from bezier_volume import (vtkBezierVolumeMapper, vtkBezierVolumeSource,
-                               vtkStructuredGridToBezierHexahedra)
-    import vtkmodules.vtkRenderingOpenGL2  # noqa: F401
-    import vtkmodules.vtkRenderingVolumeOpenGL2  # noqa: F401
-    from vtkmodules.vtkCommonDataModel import vtkPiecewiseFunction
-    from vtkmodules.vtkFiltersCore import vtkResampleToImage
-    from vtkmodules.vtkFiltersGeneral import vtkDataSetTriangleFilter
-    from vtkmodules.vtkIOParallel import vtkMultiBlockPLOT3DReader
-    from vtkmodules.vtkRenderingCore import (vtkColorTransferFunction, vtkRenderer,
-                                             vtkRenderWindow, vtkVolume, vtkVolumeProperty)
-    from vtkmodules.vtkRenderingVolume import (vtkGPUVolumeRayCastMapper,
-                                               vtkProjectedTetrahedraMapper,
-                                               vtkUnstructuredGridVolumeRayCastMapper,
-                                               vtkUnstructuredGridVolumeZSweepMapper)
+    import bv_contenders as bc
+    from vtkmodules.vtkRenderingCore import vtkVolume
 
     # The input grid (read before timing: all contenders start from the same structured grid).
-    if scene in ("bluntfin", "comb", "post"):
-        xyz, q = (os.path.join(data_dir, f) for f in SCENES[scene])
-        if not os.path.exists(xyz):
-            return {"skipped": "%s not found" % xyz}
-        reader = vtkMultiBlockPLOT3DReader()
-        reader.SetXYZFileName(xyz)
-        reader.SetQFileName(q)
-        reader.SetScalarFunctionNumber(100)
-        reader.Update()
-        grid = reader.GetOutput().GetBlock(0)
-    else:
-        n = SCENES[scene]
-        source = vtkBezierVolumeSource()
-        source.SetShapeToWarpedGrid()
-        source.SetDimensions(n, n, n)
-        source.Update()
-        grid = source.GetOutput()
-    grid.GetPointData().SetActiveScalars(grid.GetPointData().GetArrayName(0)
-                                         if scene.startswith("warped") else "Density")
-    lo, hi = grid.GetPointData().GetScalars().GetRange()
-    b = grid.GetBounds()
-    diagonal = ((b[1] - b[0]) ** 2 + (b[3] - b[2]) ** 2 + (b[5] - b[4]) ** 2) ** 0.5
-    color = vtkColorTransferFunction()
-    color.SetColorSpaceToHSV()
-    color.HSVWrapOff()
-    color.AddHSVPoint(lo, 0.6667, 1.0, 1.0)
-    color.AddHSVPoint(hi, 0.0, 1.0, 1.0)
-    opacity = vtkPiecewiseFunction()
-    opacity.AddPoint(lo, 0.0)
-    opacity.AddPoint(hi, 0.5)
-    prop = vtkVolumeProperty()
-    prop.SetColor(color)
-    prop.SetScalarOpacity(opacity)
-    prop.SetScalarOpacityUnitDistance(diagonal / 20.0)
-    prop.SetInterpolationTypeToLinear()
-
-    ren = vtkRenderer()
-    win = vtkRenderWindow()
-    win.SetSize(size, size)
-    win.SetMultiSamples(0)
-    win.OffScreenRenderingOn()
-    win.AddRenderer(ren)
-    ren.SetBackground(0, 0, 0)
-    win.Render()  # create the context before timing
+    grid = bc.load_grid(scene, data_dir)
+    if isinstance(grid, str):
+        return {"skipped": grid}
+    prop = bc.make_property(grid)
+    win, ren = bc.make_window(size)  # the context exists before timing
     rss0 = memory_kb("VmRSS")
 
     t0 = time.perf_counter()
-    ours = None
-    if contender.startswith("bezier"):
-        ours = vtkBezierVolumeMapper()
-        if contender == "bezier-cells-tricubic":
-            cells = vtkStructuredGridToBezierHexahedra()
-            cells.SetInputData(grid)
-            ours.SetInputConnection(cells.GetOutputPort())
-        else:
-            ours.SetInputData(grid)
-        if contender == "bezier-trilinear":
-            ours.SetInterpolationModeToTrilinear()
-        ours.AutoAdjustSampleDistancesOff()
-        mapper = ours
-    elif contender == "resample-gpu":
-        resample = vtkResampleToImage()
-        resample.SetInputDataObject(grid)
-        resample.SetSamplingDimensions(128, 128, 128)
-        resample.Update()
-        image = resample.GetOutput()
-        image.GetPointData().SetActiveScalars(grid.GetPointData().GetScalars().GetName())
-        mapper = vtkGPUVolumeRayCastMapper()
-        mapper.SetInputData(image)
-        mapper.AutoAdjustSampleDistancesOff()
-    else:
-        tets = vtkDataSetTriangleFilter()
-        tets.SetInputData(grid)
-        tets.Update()
-        mapper = {"projected-tetra": vtkProjectedTetrahedraMapper,
-                  "zsweep": vtkUnstructuredGridVolumeZSweepMapper,
-                  "raycast": vtkUnstructuredGridVolumeRayCastMapper}[contender]()
-        mapper.SetInputData(tets.GetOutput())
-        if hasattr(mapper, "AutoAdjustSampleDistancesOff"):
-            mapper.AutoAdjustSampleDistancesOff()
+    mapper, ours = bc.make_mapper(contender, grid)
     volume = vtkVolume()
     volume.SetMapper(mapper)
     volume.SetProperty(prop)
     ren.AddVolume(volume)
-    cam = ren.GetActiveCamera()
-    centre = [(b[0] + b[1]) / 2, (b[2] + b[3]) / 2, (b[4] + b[5]) / 2]
-    cam.SetFocalPoint(*centre)
-    cam.SetPosition(centre[0] - diagonal, centre[1] - 0.6 * diagonal, centre[2] + 0.8 * diagonal)
-    cam.SetViewUp(0, 0, 1)
-    ren.ResetCamera()
+    cam = bc.place_camera(ren, grid)
     win.Render()
     win.WaitForCompletion()
     first = time.perf_counter() - t0
