@@ -17,6 +17,23 @@ option(BUILD_TESTING "Build the tests" ON)
 # Shared modules: the plugin and the Python package then use one copy of every class.
 option(BUILD_SHARED_LIBS "Build the VTK modules as shared libraries" ON)
 
+# Sanitizers: everything of this project (not ParaView's libraries) built with AddressSanitizer
+# and UndefinedBehaviorSanitizer, any finding fatal. Meant for the C++ tests (see .ci/test);
+# Python cannot load ASan libraries without LD_PRELOAD, so configure with
+# -DBEZIERVOLUME_BUILD_PLUGIN=OFF -DBEZIERVOLUME_WRAP_PYTHON=OFF.
+option(BEZIERVOLUME_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if (BEZIERVOLUME_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+    -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif ()
+# libFuzzer targets (Testing/Fuzz; clang only). All of the project's code then carries the
+# coverage instrumentation that guides the fuzzer.
+option(BEZIERVOLUME_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
+if (BEZIERVOLUME_BUILD_FUZZERS)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif ()
+
 # Where the real CFD datasets live (tests skip cleanly when the folder is absent).
 set(BEZIERVOLUME_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data"
   CACHE PATH "Folder holding the PLOT3D datasets (bluntfinxyz.bin, ...)")
@@ -129,4 +146,11 @@ endif ()
 if (BUILD_TESTING)
   ExternalData_Add_Target(BezierVolumeData)
   add_subdirectory(Testing)
+  if (BEZIERVOLUME_BUILD_FUZZERS)
+    if (NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+      message(FATAL_ERROR "BEZIERVOLUME_BUILD_FUZZERS needs clang (libFuzzer): "
+        "-DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang")
+    endif ()
+    add_subdirectory(Testing/Fuzz)
+  endif ()
 endif ()

@@ -35,7 +35,8 @@
  * - the pixel's intervals of all cells are sorted by their entry and composited front to back;
  *   each is cut into pieces, each piece composited with the transfer function at its midpoint;
  *   a piece is halved until one piece and its two halves agree to Tolerance * length /
- *   ReferenceLength and the data changes across it by at most 16 table entries.
+ *   ReferenceLength and the data changes across it by at most 16 table entries (MaxPieces per
+ *   interval at most, so that wild data cannot take unbounded time).
  * Where cells overlap (a ray running within a shared face, a grid folding over itself) the ray
  * is integrated once, through the cell it entered first; the forward-difference renderer
  * composites every cell, so folds are where the two differ by design.
@@ -67,6 +68,7 @@ struct ReferenceSettings
   double Tolerance = 1e-4;
   double ReferenceLength = 1.0; ///< typically the volume's diagonal
   int MaxDepth = 24;            ///< halvings of a piece at most
+  int MaxPieces = 4096;         ///< pieces per interval at most (bounds the work on wild data)
 };
 
 /// A cell prepared for the reference: control points in view coordinates, bounds, sheet axis.
@@ -717,13 +719,15 @@ private:
   {
     const RayPoint m = tr.Between(iv.A, iv.B, 0.5 * (iv.A.T + iv.B.T));
     const double entry = (tf.GetRangeMax() - tf.GetRangeMin()) / (tf.GetSize() - 1);
-    this->Refine(tr, iv.A, m, iv.B, 0, 16.0 * entry, tf, settings, acc, stats);
+    int budget = settings.MaxPieces / 2;
+    this->Refine(tr, iv.A, m, iv.B, 0, 16.0 * entry, budget, tf, settings, acc, stats);
   }
 
   void Refine(Tracker& tr, const RayPoint& a, const RayPoint& m, const RayPoint& b, int depth,
-    double maxDataStep, const TransferFunctionTable& tf, const ReferenceSettings& settings,
-    Accumulator& acc, RenderStatistics& stats)
+    double maxDataStep, int& budget, const TransferFunctionTable& tf,
+    const ReferenceSettings& settings, Accumulator& acc, RenderStatistics& stats)
   {
+    --budget;
     const int axis = tr.Cell.SheetAxis;
     const double scale = tr.Cell.AxisScale;
     const RayPoint q1 = tr.Between(a, m, 0.5 * (a.T + m.T));
@@ -733,19 +737,22 @@ private:
     two.Under(Piece(m, q2, b, axis, scale, tf, settings));
     const double err = std::max(std::max(std::fabs(one.R - two.R), std::fabs(one.G - two.G)),
       std::max(std::fabs(one.B - two.B), std::fabs(one.A - two.A)));
-    const double dataStep = std::max(std::max(std::fabs(q1.S - a.S), std::fabs(m.S - q1.S)),
-      std::max(std::fabs(q2.S - m.S), std::fabs(b.S - q2.S)));
+    // Data beyond the table's range looks up its end: only the change within the range counts.
+    auto in = [&tf](double v) { return std::min(std::max(v, tf.GetRangeMin()), tf.GetRangeMax()); };
+    const double dataStep =
+      std::max(std::max(std::fabs(in(q1.S) - in(a.S)), std::fabs(in(m.S) - in(q1.S))),
+        std::max(std::fabs(in(q2.S) - in(m.S)), std::fabs(in(b.S) - in(q2.S))));
     const double allowed = settings.Tolerance * (b.T - a.T) / settings.ReferenceLength;
-    if (depth >= settings.MaxDepth || (err <= allowed && dataStep <= maxDataStep))
+    if (depth >= settings.MaxDepth || budget <= 0 || (err <= allowed && dataStep <= maxDataStep))
     {
       stats.Composited += 2;
       acc.Under(two);
       return;
     }
-    this->Refine(tr, a, q1, m, depth + 1, maxDataStep, tf, settings, acc, stats);
+    this->Refine(tr, a, q1, m, depth + 1, maxDataStep, budget, tf, settings, acc, stats);
     if (1.0 - acc.A < 1e-7)
       return;
-    this->Refine(tr, m, q2, b, depth + 1, maxDataStep, tf, settings, acc, stats);
+    this->Refine(tr, m, q2, b, depth + 1, maxDataStep, budget, tf, settings, acc, stats);
   }
 
   std::vector<std::vector<Interval>> Lists;

@@ -207,8 +207,12 @@ public:
 vtkBezierVolumeMapper::vtkBezierVolumeMapper()
   : Internals(new vtkInternals)
 {
+  // Null when no rendering backend registered its factory (RenderImage still works).
   this->ImageDisplayHelper = vtkRayCastImageDisplayHelper::New();
-  this->ImageDisplayHelper->PreMultipliedColorsOn();
+  if (this->ImageDisplayHelper)
+  {
+    this->ImageDisplayHelper->PreMultipliedColorsOn();
+  }
   this->Timer = vtkTimerLog::New();
 }
 
@@ -1131,8 +1135,15 @@ void vtkBezierVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     int inUse[2] = { width, height };
     int origin[2] = { 0, 0 };
     // Drawn in front of everything: the depth test against opaque geometry is already done.
-    this->ImageDisplayHelper->RenderTexture(
-      vol, ren, memory, viewportSize, inUse, origin, 0.0001f, image.data());
+    if (this->ImageDisplayHelper)
+    {
+      this->ImageDisplayHelper->RenderTexture(
+        vol, ren, memory, viewportSize, inUse, origin, 0.0001f, image.data());
+    }
+    else
+    {
+      vtkErrorMacro("No image display helper (is VTK::RenderingOpenGL2 initialised?).");
+    }
     this->DisplayTime = Milliseconds(t3);
     this->Timer->StopTimer();
     this->LastRenderTime = this->Timer->GetElapsedTime();
