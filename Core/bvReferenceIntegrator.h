@@ -25,7 +25,7 @@
  *   depth;
  * - it is sampled at 5 points and each is mapped back to parameters (u, v, w) by Newton's method,
  *   seeded from the previous sample clamped into the cell (continuation along the ray) and,
- *   where that fails, from the centre and the corners; a point is inside when its parameters
+ *   where that fails, from the centre; a point is inside when its parameters
  *   lie in [0, 1]^3;
  * - a change from outside to inside between samples is located by Illinois regula falsi on the
  *   outside measure g = max(-u, u - 1, -v, v - 1, -w, w - 1) to CrossingTolerance; a sample
@@ -336,11 +336,11 @@ public:
   /**
    * Solves X(p) = x for the parameters p of the cell's map by damped Newton iteration from p.
    * On success p holds the solution (|X(p) - x| <= tol) and s the data there. Fails on a
-   * singular Jacobian, when the iterate leaves [-2, 3]^3 or after 40 iterations.
+   * singular Jacobian, when the iterate leaves [-2, 3]^3 or after 24 iterations.
    */
   static bool Invert(const double* ctrl, const glm::dvec3& x, double tol, glm::dvec3& p, double& s)
   {
-    for (int it = 0; it < 40; ++it)
+    for (int it = 0; it < 24; ++it)
     {
       double out[4], du[4], dv[4], dw[4];
       Evaluate(ctrl, p, out, du, dv, dw);
@@ -587,15 +587,13 @@ private:
       const double tol = 1e-12 * this->Cell.Scale +
         1e-15 * std::max(std::fabs(x.x), std::max(std::fabs(x.y), std::fabs(x.z)));
       // From the seed (the previous point on the ray) clamped into the cell: for a flat piece
-      // Newton converges from anywhere in the cell to any point inside it. Where it fails, once
-      // more from the centre and the eight corners.
+      // Newton converges from anywhere in the cell to any point inside it. Where it fails (a
+      // point far outside), once more from the centre.
       double s = 0.0;
-      for (int attempt = 0; attempt < 10; ++attempt)
+      for (int attempt = 0; attempt < 2; ++attempt)
       {
-        glm::dvec3 p = attempt == 0 ? glm::clamp(seed, glm::dvec3(0.0), glm::dvec3(1.0))
-          : attempt == 1
-          ? glm::dvec3(0.5)
-          : glm::dvec3((attempt - 2) & 1, ((attempt - 2) >> 1) & 1, ((attempt - 2) >> 2) & 1);
+        glm::dvec3 p =
+          attempt == 0 ? glm::clamp(seed, glm::dvec3(0.0), glm::dvec3(1.0)) : glm::dvec3(0.5);
         if (ReferenceRenderer::Invert(this->Cell.Ctrl.data(), x, tol, p, s))
         {
           rp.P = p;

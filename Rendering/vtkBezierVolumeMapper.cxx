@@ -42,6 +42,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <exception>
 #include <string>
 #include <type_traits>
 #include <unordered_map>
@@ -386,6 +387,11 @@ bool vtkBezierVolumeMapper::PrepareInput()
     {
       vtkWarningMacro(<< in.Nodes.GetNumberOfSkippedCells()
                       << " cells skipped (blanked, ghost, or with a non-finite corner).");
+    }
+    if (in.Nodes.GetNumberOfInvertedCells() > 0)
+    {
+      vtkWarningMacro(<< in.Nodes.GetNumberOfInvertedCells()
+                      << " cells are inverted or of zero volume (rendered as they are).");
     }
   }
   else if (auto ug = vtkUnstructuredGrid::SafeDownCast(input))
@@ -993,6 +999,45 @@ bool vtkBezierVolumeMapper::vtkInternals::RenderReference(vtkBezierVolumeMapper*
 }
 
 //------------------------------------------------------------------------------
+bool vtkBezierVolumeMapper::SetupFrame(
+  int width, int height, vtkMatrix4x4* worldToView, vtkMatrix4x4* projection)
+{
+  try
+  {
+    this->Internals->Frame.Setup(width, height, ToGlm(worldToView), ToGlm(projection));
+    return true;
+  }
+  catch (const std::exception& e)
+  {
+    this->Internals->Frame = bv::Frame();
+    vtkErrorMacro("Cannot allocate a " << width << " x " << height << " image (" << e.what()
+                                       << "); nothing rendered.");
+    return false;
+  }
+}
+
+//------------------------------------------------------------------------------
+bool vtkBezierVolumeMapper::GuardedRenderFrame(
+  vtkVolumeProperty* property, vtkRenderWindow* abortWindow)
+{
+  try
+  {
+    return this->RenderFrame(property, abortWindow);
+  }
+  catch (const std::exception& e)
+  {
+    // The input cache and the per-frame state may be partial: drop both, draw nothing.
+    this->Internals->Valid = false;
+    this->Internals->Order.clear();
+    std::fill(
+      this->Internals->Frame.Color.begin(), this->Internals->Frame.Color.end(), bv::Pixel{});
+    vtkErrorMacro("Out of memory while rendering " << this->Internals->NumberOfCells() << " cells ("
+                                                   << e.what() << "); nothing rendered.");
+    return false;
+  }
+}
+
+//------------------------------------------------------------------------------
 int vtkBezierVolumeMapper::RenderImage(vtkVolumeProperty* property, vtkMatrix4x4* worldToView,
   vtkMatrix4x4* projection, int width, int height, vtkFloatArray* rgba, vtkFloatArray* depth,
   vtkFloatArray* opaqueDepth)
@@ -1006,8 +1051,11 @@ int vtkBezierVolumeMapper::RenderImage(vtkVolumeProperty* property, vtkMatrix4x4
   {
     this->Update(); // a window's render updates the input through the volume's bounds
   }
+  if (!this->SetupFrame(width, height, worldToView, projection))
+  {
+    return 0;
+  }
   bv::Frame& frame = this->Internals->Frame;
-  frame.Setup(width, height, ToGlm(worldToView), ToGlm(projection));
   const size_t n = static_cast<size_t>(width) * height;
   if (opaqueDepth)
   {
@@ -1020,7 +1068,7 @@ int vtkBezierVolumeMapper::RenderImage(vtkVolumeProperty* property, vtkMatrix4x4
       frame.OpaqueDepth[i] = opaqueDepth->GetValue(static_cast<vtkIdType>(i));
   }
   this->InvokeEvent(vtkCommand::VolumeMapperRenderStartEvent, nullptr);
-  const bool ok = this->RenderFrame(property, nullptr);
+  const bool ok = this->GuardedRenderFrame(property, nullptr);
   this->InvokeEvent(vtkCommand::VolumeMapperRenderEndEvent, nullptr);
   if (rgba)
   {
@@ -1080,8 +1128,11 @@ void vtkBezierVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   vtkNew<vtkMatrix4x4> worldToView;
   vtkMatrix4x4::Multiply4x4(cam->GetModelViewTransformMatrix(), vol->GetMatrix(), worldToView);
   vtkMatrix4x4* proj = cam->GetProjectionTransformMatrix(ren->GetTiledAspectRatio(), -1, 1);
+  if (!this->SetupFrame(width, height, worldToView, proj))
+  {
+    return;
+  }
   bv::Frame& frame = this->Internals->Frame;
-  frame.Setup(width, height, ToGlm(worldToView), ToGlm(proj));
 
   // Opaque geometry already drawn: the z-buffer, as view depth at each image pixel's centre.
   if (ren->GetNumberOfPropsRendered() > 0)
@@ -1108,7 +1159,7 @@ void vtkBezierVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     }
   }
 
-  const bool ok = this->RenderFrame(vol->GetProperty(), ren->GetRenderWindow());
+  const bool ok = this->GuardedRenderFrame(vol->GetProperty(), ren->GetRenderWindow());
   if (ok && !ren->GetRenderWindow()->GetAbortRender())
   {
     const double t3 = vtkTimerLog::GetUniversalTime();

@@ -356,6 +356,11 @@ private:
   bool PrepareInput();
   // Renders into the internal frame set up by the caller; false on error or abort.
   bool RenderFrame(vtkVolumeProperty* property, vtkRenderWindow* abortWindow);
+  // The internal frame for an image of width x height; false (after an error) when it cannot
+  // be allocated.
+  bool SetupFrame(int width, int height, vtkMatrix4x4* worldToView, vtkMatrix4x4* projection);
+  // RenderFrame, with an allocation failure reported as an error and a cleared image.
+  bool GuardedRenderFrame(vtkVolumeProperty* property, vtkRenderWindow* abortWindow);
 };
 
 #endif

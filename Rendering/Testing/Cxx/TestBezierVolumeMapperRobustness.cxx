@@ -1,0 +1,483 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Bad input, cameras and windows (issue "Robustness"): each case checks the message, that
+// nothing crashes, that the output is a finite premultiplied image in [0, 1], that the valid
+// part is still rendered and that the input is not modified.
+// - NaN and infinite coordinates and data; inverted and zero-volume cells; cells folding over
+//   themselves (Catmull-Rom overshoot on a strongly skewed grid); one-cell-thick grids;
+//   empty grids and grids with no cells; all points blanked; HigherOrderDegrees not matching
+//   the point count; a non-numeric scalar array; a zero-width scalar range; an image too
+//   large to allocate;
+// - a camera inside the volume (cells cut by the near plane) and parallel projection, both
+//   against the reference renderer; extreme zoom (one cell far larger than the screen; the
+//   work per cell is bounded by MaximumStepsPerAxis); 1x1, resized windows and two renderers
+//   with their own viewports in one window.
+#include "vtkBezierVolumeMapper.h"
+#include "vtkBezierVolumeSource.h"
+#include "vtkCamera.h"
+#include "vtkCellData.h"
+#include "vtkCommand.h"
+#include "vtkDataArray.h"
+#include "vtkDoubleArray.h"
+#include "vtkFloatArray.h"
+#include "vtkHigherOrderHexahedron.h"
+#include "vtkIntArray.h"
+#include "vtkNew.h"
+#include "vtkPointData.h"
+#include "vtkPoints.h"
+#include "vtkRenderWindow.h"
+#include "vtkRenderer.h"
+#include "vtkStringArray.h"
+#include "vtkStructuredGrid.h"
+#include "vtkUnsignedCharArray.h"
+#include "vtkUnstructuredGrid.h"
+#include "vtkVolume.h"
+#include "vtkVolumeProperty.h"
+
+#include "bvMapperTestUtilities.h"
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <limits>
+#include <string>
+
+namespace
+{
+int Failures = 0;
+#define CHECK(cond, ...)                                                                           \
+  do                                                                                               \
+  {                                                                                                \
+    if (!(cond))                                                                                   \
+    {                                                                                              \
+      std::fprintf(stderr, "%d: ", __LINE__);                                                      \
+      std::fprintf(stderr, __VA_ARGS__);                                                           \
+      std::fprintf(stderr, "\n");                                                                  \
+      ++Failures;                                                                                  \
+    }                                                                                              \
+  } while (0)
+
+class Messages : public vtkCommand
+{
+public:
+  static Messages* New() { return new Messages; }
+  void Execute(vtkObject*, unsigned long event, void* data) override
+  {
+    const std::string text = data ? static_cast<const char*>(data) : "";
+    (event == vtkCommand::ErrorEvent ? this->Errors : this->Warnings) += text + "\n";
+  }
+  bool Error(const char* s) const { return this->Errors.find(s) != std::string::npos; }
+  bool Warning(const char* s) const { return this->Warnings.find(s) != std::string::npos; }
+  void Clear() { this->Errors.clear(), this->Warnings.clear(); }
+  std::string Errors, Warnings;
+};
+
+const double Nan = std::numeric_limits<double>::quiet_NaN();
+const double Inf = std::numeric_limits<double>::infinity();
+
+// An n x n x n node grid over [0, 1]^3 with scalars x + y + z, edited node by node.
+vtkSmartPointer<vtkStructuredGrid> Grid(
+  int nx, int ny, int nz, const std::function<void(int, int, int, double*, double&)>& edit = {})
+{
+  auto grid = vtkSmartPointer<vtkStructuredGrid>::New();
+  grid->SetDimensions(nx, ny, nz);
+  vtkNew<vtkPoints> points;
+  vtkNew<vtkDoubleArray> s;
+  s->SetName("Scalars");
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i)
+      {
+        double x[3] = { nx > 1 ? double(i) / (nx - 1) : 0.0, ny > 1 ? double(j) / (ny - 1) : 0.0,
+          nz > 1 ? double(k) / (nz - 1) : 0.0 };
+        double v = (x[0] + x[1] + x[2]) / 3.0;
+        if (edit)
+          edit(i, j, k, x, v);
+        points->InsertNextPoint(x);
+        s->InsertNextValue(v);
+      }
+  grid->SetPoints(points);
+  grid->GetPointData()->SetScalars(s);
+  return grid;
+}
+
+struct Camera
+{
+  vtkNew<vtkCamera> C;
+  Camera(double ex, double ey, double ez)
+  {
+    this->C->SetPosition(ex, ey, ez);
+    this->C->SetFocalPoint(0.5, 0.5, 0.5);
+    this->C->SetViewUp(0, 0, 1);
+    this->C->SetClippingRange(0.05, 20.0);
+  }
+};
+
+// Renders; checks the image is finite and premultiplied in [0, 1]; returns the summed alpha.
+double Render(vtkBezierVolumeMapper* mapper, vtkCamera* camera, int size, bool& ok,
+  vtkFloatArray* out = nullptr, vtkVolumeProperty* property = nullptr)
+{
+  auto hue = HueRampProperty(0.0, 1.0, 0.8, 0.3);
+  vtkNew<vtkFloatArray> rgba, depth;
+  ok = mapper->RenderImage(property ? property : hue.Get(), camera->GetModelViewTransformMatrix(),
+         camera->GetProjectionTransformMatrix(1.0, -1, 1), size, size, rgba, depth) == 1;
+  double sum = 0.0;
+  bool valid = true;
+  for (vtkIdType i = 0; i < rgba->GetNumberOfTuples(); ++i)
+  {
+    const float* p = rgba->GetPointer(4 * i);
+    for (int k = 0; k < 4; ++k)
+      valid = valid && std::isfinite(p[k]) && p[k] >= 0.f && p[k] <= 1.0001f;
+    valid = valid && p[0] <= p[3] + 1e-4f && p[1] <= p[3] + 1e-4f && p[2] <= p[3] + 1e-4f;
+    sum += p[3];
+  }
+  CHECK(valid, "image not finite / premultiplied in [0, 1]");
+  if (out)
+    out->DeepCopy(rgba);
+  return sum;
+}
+
+vtkSmartPointer<vtkBezierVolumeMapper> Mapper(vtkDataObject* input, Messages* messages)
+{
+  auto mapper = vtkSmartPointer<vtkBezierVolumeMapper>::New();
+  mapper->SetInputDataObject(input);
+  mapper->AddObserver(vtkCommand::ErrorEvent, messages);
+  mapper->AddObserver(vtkCommand::WarningEvent, messages);
+  return mapper;
+}
+
+void TestNonFinite()
+{
+  Camera cam(2.5, -2.0, 3.0);
+  for (int which = 0; which < 4; ++which)
+  {
+    // One interior node of a 4^3-node grid (27 cells) touches 8 cells.
+    auto grid = Grid(4, 4, 4,
+      [which](int i, int j, int k, double* x, double& v)
+      {
+        if (i == 1 && j == 1 && k == 1)
+          (which == 0      ? x[0]
+              : which == 1 ? x[2]
+                           : v) = which == 3 ? -Inf : (which == 2 ? Inf : Nan);
+      });
+    vtkNew<Messages> m;
+    auto mapper = Mapper(grid, m);
+    bool ok = false;
+    const double sum = Render(mapper, cam.C, 48, ok);
+    CHECK(ok && sum > 10.0, "non-finite %d: nothing rendered (%g)", which, sum);
+    CHECK(mapper->GetNumberOfCellsSkipped() == 8 && m->Warning("8 cells skipped"),
+      "non-finite %d: %lld skipped, warnings '%s'", which,
+      static_cast<long long>(mapper->GetNumberOfCellsSkipped()), m->Warnings.c_str());
+    double p[3];
+    grid->GetPoint(1 + 4 + 16, p);
+    const double v = grid->GetPointData()->GetScalars()->GetTuple1(1 + 4 + 16);
+    CHECK(which >= 2 ? !std::isfinite(v) : !std::isfinite(p[0] + p[2]), "input modified");
+  }
+}
+
+void TestInvertedAndDegenerate()
+{
+  Camera cam(2.5, -2.0, 3.0);
+  {
+    // The k = 1 and k = 2 layers swapped: the middle layer of cells is inverted, its
+    // neighbours fold.
+    auto grid = Grid(4, 4, 4,
+      [](int, int, int k, double* x, double&)
+      {
+        if (k == 1 || k == 2)
+          x[2] = (3 - k) / 3.0;
+      });
+    vtkNew<Messages> m;
+    auto mapper = Mapper(grid, m);
+    bool ok = false;
+    const double sum = Render(mapper, cam.C, 48, ok);
+    CHECK(ok && sum > 10.0, "inverted: nothing rendered");
+    CHECK(m->Warning("inverted or of zero volume"), "inverted: warnings '%s'", m->Warnings.c_str());
+  }
+  {
+    // A zero-volume layer: the k = 1 and k = 2 nodes coincide.
+    auto grid = Grid(4, 4, 4,
+      [](int, int, int k, double* x, double&)
+      {
+        if (k == 2)
+          x[2] = 1.0 / 3.0;
+      });
+    vtkNew<Messages> m;
+    auto mapper = Mapper(grid, m);
+    bool ok = false;
+    const double sum = Render(mapper, cam.C, 48, ok);
+    CHECK(ok && sum > 10.0, "zero volume: nothing rendered");
+    CHECK(
+      m->Warning("inverted or of zero volume"), "zero volume: warnings '%s'", m->Warnings.c_str());
+  }
+  {
+    // Strongly skewed, alternating rows: tricubic cells overshoot and fold over themselves.
+    auto grid = Grid(6, 6, 6,
+      [](int i, int j, int k, double* x, double&)
+      {
+        x[0] += ((j + k) % 2 ? 0.45 : -0.45) * 0.2;
+        x[1] += (i % 2 ? 0.4 : -0.4) * 0.2;
+      });
+    vtkNew<Messages> m;
+    auto mapper = Mapper(grid, m);
+    bool ok = false;
+    const double sum = Render(mapper, cam.C, 48, ok);
+    CHECK(ok && sum > 10.0, "folded: nothing rendered");
+    CHECK(mapper->GetNumberOfCellsRendered() == 125, "folded: %lld cells rendered",
+      static_cast<long long>(mapper->GetNumberOfCellsRendered()));
+  }
+}
+
+void TestThinAndEmpty()
+{
+  Camera cam(2.5, -2.0, 3.0);
+  vtkNew<Messages> m;
+  bool ok = false;
+  {
+    auto mapper = Mapper(Grid(5, 5, 2), m); // one cell thick: renders
+    CHECK(Render(mapper, cam.C, 32, ok) > 1.0 && ok && mapper->GetNumberOfCellsRendered() == 16,
+      "one-cell-thick grid: %lld cells",
+      static_cast<long long>(mapper->GetNumberOfCellsRendered()));
+  }
+  m->Clear();
+  {
+    auto mapper = Mapper(Grid(5, 5, 1), m); // 2-D
+    Render(mapper, cam.C, 16, ok);
+    CHECK(!ok && !m->Errors.empty(), "2-D grid: rendered or no error");
+  }
+  m->Clear();
+  {
+    vtkNew<vtkStructuredGrid> empty;
+    auto mapper = Mapper(empty, m);
+    Render(mapper, cam.C, 16, ok);
+    CHECK(!ok && !m->Errors.empty(), "empty grid: rendered or no error");
+  }
+  m->Clear();
+  {
+    vtkNew<vtkUnstructuredGrid> ug; // points and scalars, no cells
+    vtkNew<vtkPoints> points;
+    points->InsertNextPoint(0, 0, 0);
+    vtkNew<vtkDoubleArray> s;
+    s->InsertNextValue(0.0);
+    ug->SetPoints(points);
+    ug->GetPointData()->SetScalars(s);
+    auto mapper = Mapper(ug, m);
+    Render(mapper, cam.C, 16, ok);
+    CHECK(!ok && m->Error("no cells"), "no cells: '%s'", m->Errors.c_str());
+  }
+  m->Clear();
+  {
+    auto grid = Grid(3, 3, 3);
+    for (vtkIdType p = 0; p < grid->GetNumberOfPoints(); ++p)
+      grid->BlankPoint(p);
+    auto mapper = Mapper(grid, m);
+    const double sum = Render(mapper, cam.C, 16, ok);
+    CHECK(sum == 0.0 && m->Warning("8 cells skipped") && mapper->GetNumberOfCellsRendered() == 0,
+      "all blanked: alpha %g, warnings '%s'", sum, m->Warnings.c_str());
+  }
+}
+
+void TestBadArrays()
+{
+  Camera cam(2.5, -2.0, 3.0);
+  vtkNew<Messages> m;
+  bool ok = false;
+  {
+    // Two Bezier hexahedra of degree 2 (27 points each); the second claims degree 3.
+    vtkNew<vtkUnstructuredGrid> ug;
+    vtkNew<vtkPoints> points;
+    vtkNew<vtkDoubleArray> s;
+    const int order[3] = { 2, 2, 2 };
+    vtkNew<vtkIntArray> degrees;
+    degrees->SetName("HigherOrderDegrees");
+    degrees->SetNumberOfComponents(3);
+    for (int cell = 0; cell < 2; ++cell)
+    {
+      vtkIdType ids[27];
+      for (int k = 0; k <= 2; ++k)
+        for (int j = 0; j <= 2; ++j)
+          for (int i = 0; i <= 2; ++i)
+          {
+            const vtkIdType id = points->InsertNextPoint(cell * 1.5 + i / 2.0, j / 2.0, k / 2.0);
+            s->InsertNextValue((i + j + k) / 6.0);
+            ids[vtkHigherOrderHexahedron::PointIndexFromIJK(i, j, k, order)] = id;
+          }
+      ug->InsertNextCell(VTK_BEZIER_HEXAHEDRON, 27, ids);
+      degrees->InsertNextTuple3(cell == 0 ? 2 : 3, cell == 0 ? 2 : 3, cell == 0 ? 2 : 3);
+    }
+    ug->SetPoints(points);
+    ug->GetPointData()->SetScalars(s);
+    ug->GetCellData()->SetHigherOrderDegrees(degrees);
+    auto mapper = Mapper(ug, m);
+    const double sum = Render(mapper, cam.C, 32, ok);
+    CHECK(ok && sum > 1.0 && mapper->GetNumberOfCellsRendered() == 1 &&
+        m->Warning("not matching their point count"),
+      "degrees mismatch: %lld cells, warnings '%s'",
+      static_cast<long long>(mapper->GetNumberOfCellsRendered()), m->Warnings.c_str());
+  }
+  m->Clear();
+  {
+    // A string array selected as the scalars.
+    auto grid = Grid(3, 3, 3);
+    vtkNew<vtkStringArray> names;
+    names->SetName("Names");
+    names->SetNumberOfValues(grid->GetNumberOfPoints());
+    grid->GetPointData()->AddArray(names);
+    auto mapper = Mapper(grid, m);
+    mapper->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "Names");
+    Render(mapper, cam.C, 16, ok);
+    CHECK(!ok && !m->Errors.empty(), "string scalars: rendered or no error");
+    m->Clear();
+    mapper->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "Missing");
+    Render(mapper, cam.C, 16, ok);
+    CHECK(!ok && !m->Errors.empty(), "missing array: rendered or no error");
+  }
+  m->Clear();
+  {
+    // Constant data: a zero-width range.
+    auto grid = Grid(3, 3, 3, [](int, int, int, double*, double& v) { v = 0.7; });
+    auto mapper = Mapper(grid, m);
+    const double sum = Render(mapper, cam.C, 32, ok);
+    CHECK(ok && sum > 1.0 && m->Errors.empty(), "constant data: alpha %g, errors '%s'", sum,
+      m->Errors.c_str());
+  }
+#ifndef BEZIERVOLUME_SANITIZE
+  m->Clear();
+  {
+    // An image too large to allocate: an error, nothing drawn, no crash.
+    auto mapper = Mapper(Grid(3, 3, 3), m);
+    vtkNew<vtkFloatArray> rgba;
+    const int big = 2000000;
+    CHECK(mapper->RenderImage(HueRampProperty(0, 1, 0.5, 1), cam.C->GetModelViewTransformMatrix(),
+            cam.C->GetProjectionTransformMatrix(1.0, -1, 1), big, big, rgba, nullptr) == 0 &&
+        m->Error("Cannot allocate"),
+      "huge image: errors '%s'", m->Errors.c_str());
+    // The mapper still works afterwards.
+    CHECK(Render(mapper, cam.C, 16, ok) > 0.1 && ok, "no render after the allocation failure");
+  }
+#else
+  std::printf("huge image case skipped: AddressSanitizer aborts on allocation failure\n");
+#endif
+}
+
+// PSNR of the forward differences against the reference, RGB over black.
+double Psnr(vtkFloatArray* a, vtkFloatArray* b)
+{
+  double se = 0.0;
+  for (vtkIdType i = 0; i < a->GetNumberOfTuples(); ++i)
+    for (int k = 0; k < 3; ++k)
+    {
+      const double e = a->GetValue(4 * i + k) - b->GetValue(4 * i + k);
+      se += e * e;
+    }
+  const double mse = se / (3.0 * a->GetNumberOfTuples());
+  return mse > 0.0 ? 10.0 * std::log10(1.0 / mse) : 99.0;
+}
+
+void TestCameras()
+{
+  vtkNew<vtkBezierVolumeSource> source;
+  source->SetShapeToWarpedGrid();
+  source->SetDimensions(6, 6, 6);
+  source->Update();
+  vtkNew<Messages> m;
+  struct Case
+  {
+    const char* Name;
+    double Eye[3];
+    bool Parallel;
+    double MinPsnr;
+  };
+  // Inside: cells cut by the near plane are clipped crudely (documented), hence the lower bar.
+  for (const Case& c : { Case{ "inside", { 0.45, 0.4, 0.55 }, false, 25.0 },
+         Case{ "parallel", { 2.5, -2.0, 3.0 }, true, 40.0 } })
+  {
+    Camera cam(c.Eye[0], c.Eye[1], c.Eye[2]);
+    cam.C->SetParallelProjection(c.Parallel);
+    cam.C->SetParallelScale(0.9);
+    cam.C->SetClippingRange(0.01, 10.0);
+    if (!c.Parallel)
+      cam.C->SetFocalPoint(1.0, 1.0, 0.5);
+    vtkNew<vtkFloatArray> fd, ref;
+    auto mapper = Mapper(source->GetOutput(), m);
+    bool ok = false;
+    const double sum = Render(mapper, cam.C, 64, ok, fd);
+    CHECK(ok && sum > 10.0, "%s: nothing rendered", c.Name);
+    mapper->SetRenderMethodToReference();
+    Render(mapper, cam.C, 64, ok, ref);
+    const double psnr = Psnr(fd, ref);
+    std::printf("%s camera: PSNR %.1f dB against the reference\n", c.Name, psnr);
+    CHECK(psnr >= c.MinPsnr, "%s: PSNR %.1f dB", c.Name, psnr);
+  }
+  {
+    // Extreme zoom: a 0.05 degree view angle, one cell far larger than the screen.
+    Camera cam(2.5, -2.0, 3.0);
+    cam.C->SetViewAngle(0.05);
+    auto mapper = Mapper(source->GetOutput(), m);
+    mapper->SetMaximumStepsPerAxis(64);
+    mapper->SetNumberOfThreads(1);
+    bool ok = false;
+    Render(mapper, cam.C, 32, ok);
+    // At most MaximumStepsPerAxis^3 samples per cell and screen band (up to 4 per thread).
+    const double bound = double(mapper->GetNumberOfCellsRendered()) * 65.0 * 65.0 * 64.0 * 4.0;
+    CHECK(ok && mapper->GetNumberOfSamples() <= bound, "zoom: %lld samples for %lld cells",
+      static_cast<long long>(mapper->GetNumberOfSamples()),
+      static_cast<long long>(mapper->GetNumberOfCellsRendered()));
+  }
+  CHECK(m->Errors.empty(), "camera errors: '%s'", m->Errors.c_str());
+}
+
+void TestWindows()
+{
+  vtkNew<vtkBezierVolumeSource> source;
+  source->SetShapeToWarpedGrid();
+  source->SetDimensions(5, 5, 5);
+  auto property = HueRampProperty(0.0, 1.5, 0.8, 0.3);
+  vtkNew<vtkRenderWindow> win;
+  win->SetMultiSamples(0);
+  vtkNew<Messages> m;
+  vtkNew<vtkBezierVolumeMapper> mappers[2];
+  vtkNew<vtkRenderer> renderers[2];
+  vtkNew<vtkVolume> volumes[2];
+  for (int r = 0; r < 2; ++r)
+  {
+    mappers[r]->SetInputConnection(source->GetOutputPort());
+    mappers[r]->AddObserver(vtkCommand::ErrorEvent, m);
+    mappers[r]->AutoAdjustSampleDistancesOff();
+    volumes[r]->SetMapper(mappers[r]);
+    volumes[r]->SetProperty(property);
+    renderers[r]->AddVolume(volumes[r]);
+    renderers[r]->SetViewport(0.5 * r, 0.0, 0.5 * (r + 1), 1.0);
+    win->AddRenderer(renderers[r]);
+    renderers[r]->GetActiveCamera()->SetPosition(2.5 - 4.0 * r, -2.0, 3.0);
+    renderers[r]->GetActiveCamera()->SetFocalPoint(0.5, 0.5, 0.5);
+    renderers[r]->ResetCamera();
+  }
+  for (const std::array<int, 2>& size :
+    { std::array<int, 2>{ 1, 1 }, std::array<int, 2>{ 96, 48 }, std::array<int, 2>{ 40, 30 } })
+  {
+    win->SetSize(size[0], size[1]);
+    win->Render();
+    vtkNew<vtkUnsignedCharArray> pixels;
+    win->GetRGBACharPixelData(0, 0, size[0] - 1, size[1] - 1, 0, pixels);
+    CHECK(pixels->GetNumberOfTuples() == size[0] * size[1], "window %dx%d: wrong pixel count",
+      size[0], size[1]);
+    if (size[0] > 1)
+      for (int r = 0; r < 2; ++r)
+        CHECK(mappers[r]->GetNumberOfCellsRendered() > 0, "window %dx%d: renderer %d drew nothing",
+          size[0], size[1], r);
+  }
+  CHECK(m->Errors.empty(), "window errors: '%s'", m->Errors.c_str());
+}
+} // namespace
+
+int TestBezierVolumeMapperRobustness(int, char*[])
+{
+  TestNonFinite();
+  TestInvertedAndDegenerate();
+  TestThinAndEmpty();
+  TestBadArrays();
+  TestCameras();
+  TestWindows();
+  return Failures == 0 ? 0 : 1;
+}
