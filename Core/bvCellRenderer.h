@@ -24,6 +24,8 @@
  * - the cell's six faces are scan-converted too and give each pixel's entry and exit of the
  *   ray; the ray's path through the cell is cut into segments at the sheets' hits, entry and
  *   exit included, so the segments' lengths telescope to the path length through the volume;
+ *   where a ray leaves a (non-convex) cell and enters it again (four face hits), the gap
+ *   between is left out;
  * - each segment is composited with the transfer function at its mean data value and the
  *   opacity of the mode: Physical 1 - (1 - a)^(ds/u), ds the physical length of the segment
  *   along the view ray and u the unit distance (VTK's ScalarOpacityUnitDistance); PerLayer the
@@ -290,6 +292,8 @@ public:
     this->Exit.assign(area, Hit{ -inf, 0.f, 0.f });
     this->Prev.assign(area, Hit{ std::numeric_limits<float>::quiet_NaN(), 0.f, 0.f });
     this->Stamp.assign(area, -1);
+    this->FaceHits.resize(4 * area);
+    this->FaceHitCount.assign(area, 0);
     auto local = [&](int x, int y) { return static_cast<size_t>(y - box.Y0) * bw + (x - box.X0); };
 
     // 6. The six faces give each pixel's entry and exit. A face shared by two cells is
@@ -306,13 +310,47 @@ public:
             this->Entry[l] = Hit{ d, s, wp };
           if (d > this->Exit[l].D)
             this->Exit[l] = Hit{ d, s, wp };
+          uint8_t& n = this->FaceHitCount[l];
+          if (n < 4)
+            this->FaceHits[4 * l + n] = Hit{ d, s, wp };
+          n = static_cast<uint8_t>(std::min(n + 1, 5));
         });
+    }
+    // A cell that is not convex along a pixel's ray (the paper's torus: a quarter turn per
+    // cell) has four face hits there: in, out, in again, out. The gap between the second and
+    // third is outside the cell. Hits closer than 2% of the span (the same edge hit by two
+    // faces' tessellations) leave the pixel as a plain entry and exit.
+    this->GapStart.assign(area, Hit{ std::numeric_limits<float>::quiet_NaN(), 0.f, 0.f });
+    this->GapEnd.resize(area);
+    for (size_t l = 0; l < area; ++l)
+    {
+      if (this->FaceHitCount[l] != 4)
+        continue;
+      Hit* h = &this->FaceHits[4 * l];
+      std::sort(h, h + 4, [](const Hit& a, const Hit& b) { return a.D < b.D; });
+      const float min = 0.02f * (h[3].D - h[0].D);
+      if (h[1].D - h[0].D > min && h[2].D - h[1].D > min && h[3].D - h[2].D > min)
+      {
+        this->GapStart[l] = h[1];
+        this->GapEnd[l] = h[2];
+      }
     }
 
     // 7. The interior sheets by forward differences; each hit ends a segment.
     auto composite = [&](size_t l, int x, int y, const Hit& a, const Hit& b)
     {
-      this->Segment(frame, static_cast<size_t>(y) * frame.Width + x, a, b, tf, settings, stats);
+      const size_t pix = static_cast<size_t>(y) * frame.Width + x;
+      const Hit& g0 = this->GapStart[l];
+      const Hit& g1 = this->GapEnd[l];
+      if (std::isnan(g0.D) || !(b.D > g0.D) || !(a.D < g1.D))
+        this->Segment(frame, pix, a, b, tf, settings, stats);
+      else
+      {
+        if (a.D < g0.D)
+          this->Segment(frame, pix, a, g0, tf, settings, stats);
+        if (b.D > g1.D)
+          this->Segment(frame, pix, g1, b, tf, settings, stats);
+      }
       this->Prev[l] = b;
     };
     double fc[64 * 5];
@@ -666,6 +704,8 @@ private:
   std::vector<double> Bases[2];
   std::vector<RasterVertex> Mesh;
   std::vector<Hit> Entry, Exit, Prev;
+  std::vector<Hit> FaceHits, GapStart, GapEnd;
+  std::vector<uint8_t> FaceHitCount;
   std::vector<int> Stamp;
 };
 

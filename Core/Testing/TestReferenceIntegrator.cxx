@@ -12,11 +12,13 @@
 // - PerLayer gives alpha = 1 - (1 - a)^(1/N) through one cell along its sheet axis;
 // - halving the tolerance changes a curved, strongly varying image by < 0.1 of an 8-bit level;
 // - opaque depth cuts the path;
-// - the forward-difference renderer agrees with the reference on the slab at >= 40 dB.
+// - the forward-difference renderer agrees with the reference on the slab at >= 40 dB, and at
+//   >= 45 dB on the paper's torus of three quarter-turn cells, which rays leave and re-enter.
 #include "bvCatmullRom.h"
 #include "bvCellRenderer.h"
 #include "bvReferenceIntegrator.h"
 #include "bvTestUtilities.h"
+#include "bvVisibility.h"
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -451,6 +453,82 @@ void TestAgainstForwardDifferences()
   std::printf("forward differences against the reference: PSNR %.1f dB\n", psnr);
   BV_CHECK(psnr >= 40.0, "PSNR %.1f dB", psnr);
 }
+// The paper's three-quarter torus in three cells (a quarter turn each): rays near the inner
+// wall leave a cell and enter it again. The forward differences must leave out the gap.
+void TestNonConvexCells()
+{
+  const int dims[3] = { 2, 2, 4 };
+  auto node = [](int i, int j, int k, int ch)
+  {
+    const double r = 1.0 + 0.6 * i, a = k * M_PI / 2.0;
+    switch (ch)
+    {
+      case 0:
+        return r * std::cos(a);
+      case 1:
+        return r * std::sin(a);
+      case 2:
+        return 0.6 * j;
+      default:
+        return k / 3.0 + 0.2 * (i - 0.5) * (j - 0.5);
+    }
+  };
+  std::vector<std::vector<double>> cells;
+  std::vector<double> scratch;
+  for (int ck = 0; ck < 3; ++ck)
+  {
+    cells.emplace_back(64 * 4);
+    bv::GridCellControlPoints(
+      dims, 0, 0, ck, 4, 1.0, nullptr, node, [](int, int, int) { return true; },
+      cells.back().data(), scratch);
+  }
+  bv::TransferFunctionTable tf = Hue();
+  const int size = 64;
+  bv::Frame ref, fd;
+  const glm::dmat4 view =
+    glm::lookAt(glm::dvec3(1.5, -3.5, 3.5), glm::dvec3(0.0, 0.3, 0.3), glm::dvec3(0, 0, 1));
+  const glm::dmat4 proj = glm::perspective(glm::radians(40.0), 1.0, 0.5, 20.0);
+  ref.Setup(size, size, view, proj);
+  fd.Setup(size, size, view, proj);
+  bv::ReferenceSettings settings;
+  settings.UnitDistance = 0.4;
+  settings.ReferenceLength = 4.0;
+  bv::RenderStatistics stats;
+  RenderReference(cells, tf, settings, ref, stats);
+  // Front to back by the nearest control point (the three cells do not overlap in depth order).
+  std::vector<float> key;
+  for (const auto& c : cells)
+  {
+    float m = std::numeric_limits<float>::infinity();
+    for (int i = 0; i < 64; ++i)
+      m = std::min(
+        m, static_cast<float>(-(view * glm::dvec4(c[4 * i], c[4 * i + 1], c[4 * i + 2], 1.0)).z));
+    key.push_back(m);
+  }
+  bv::RenderSettings fdSettings;
+  fdSettings.UnitDistance = 0.4;
+  bv::CellRenderer renderer;
+  for (int64_t c : bv::MinZOrder(key))
+    renderer.RenderCell(cells[c].data(), tf, fdSettings, fd, fd.Bounds(), stats);
+  double se = 0.0, worst = 0.0;
+  int bad = 0;
+  for (size_t i = 0; i < ref.Color.size(); ++i)
+  {
+    double e = 0.0;
+    for (int k = 0; k < 3; ++k)
+    {
+      const double d = (&ref.Color[i].R)[k] - (&fd.Color[i].R)[k];
+      se += d * d;
+      e = std::max(e, std::fabs(d));
+    }
+    worst = std::max(worst, e);
+    bad += e > 0.05;
+  }
+  const double psnr = 10.0 * std::log10(3.0 * ref.Color.size() / std::max(se, 1e-20));
+  std::printf("non-convex torus cells: PSNR %.1f dB, %d pixels off by > 0.05\n", psnr, bad);
+  BV_CHECK(psnr >= 45.0, "non-convex cells: PSNR %.1f dB", psnr);
+  BV_CHECK(bad <= 2, "non-convex cells: %d pixels off by more than 0.05 (worst %g)", bad, worst);
+}
 } // namespace
 
 int main()
@@ -464,5 +542,6 @@ int main()
   TestConvergence();
   TestOpaqueCut();
   TestAgainstForwardDifferences();
+  TestNonConvexCells();
   return BV_TEST_RESULT();
 }
