@@ -3,7 +3,7 @@ renderer (pvpython).
 
     pvpython Testing/Accuracy/accuracy.py [--scenes torus warped16 bluntfin comb]
         [--size 512] [--steps 0.5 1 2] [--no-perlayer] [--timeout 1800]
-        [--out-dir accuracy-results] [--data-dir ../shared/data]
+        [--out-dir accuracy-results] [--data-dir ../shared/data] [--reuse-references]
 
 Per scene (Testing/Benchmark/bv_contenders.py: grid, hue ramp, camera) every image is rendered
 in its own pvpython process into a black off-screen window and saved as PNG:
@@ -128,6 +128,9 @@ def main():
     parser.add_argument("--timeout", type=float, default=1800)
     parser.add_argument("--out-dir", default="accuracy-results")
     parser.add_argument("--data-dir", default=os.path.join(ROOT, "..", "shared", "data"))
+    parser.add_argument("--reuse-references", action="store_true",
+                        help="keep the reference images and timings already in --out-dir "
+                             "(re-measure the other images only)")
     parser.add_argument("--worker", help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.worker:
@@ -135,11 +138,20 @@ def main():
         print("RESULT " + json.dumps(worker(w["scene"], w["name"], w["contender"], w["options"],
                                             args.size, args.data_dir, w["out"])))
         return
-    results = {}
+    results, previous = {}, {}
+    if args.reuse_references and os.path.exists(os.path.join(args.out_dir, "results.json")):
+        with open(os.path.join(args.out_dir, "results.json")) as f:
+            previous = json.load(f)["results"]
     for scene in args.scenes:
         scene_dir = os.path.join(args.out_dir, scene)
         os.makedirs(scene_dir, exist_ok=True)
         for name, contender, options, ref in jobs(args.steps, not args.no_perlayer):
+            kept = previous.get(scene, {}).get(name)
+            if (ref is None and kept and "seconds" in kept
+                    and os.path.exists(os.path.join(scene_dir, name + ".png"))):
+                results.setdefault(scene, {})[name] = kept
+                print(scene, name, "(kept)", json.dumps(kept), flush=True)
+                continue
             spec = json.dumps({"scene": scene, "name": name, "contender": contender,
                                "options": options, "out": scene_dir})
             # pvpython's sys.executable names a vtkpython that Debian does not ship.
