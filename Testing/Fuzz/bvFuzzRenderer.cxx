@@ -62,8 +62,8 @@ void Check(vtkFloatArray* rgba, const char* what)
     ok = ok && p[0] <= p[3] + 1e-4f && p[1] <= p[3] + 1e-4f && p[2] <= p[3] + 1e-4f;
     if (!ok)
     {
-      std::fprintf(stderr, "%s: pixel %lld = (%g, %g, %g, %g) not premultiplied in [0, 1]\n",
-        what, static_cast<long long>(i), p[0], p[1], p[2], p[3]);
+      std::fprintf(stderr, "%s: pixel %lld = (%g, %g, %g, %g) not premultiplied in [0, 1]\n", what,
+        static_cast<long long>(i), p[0], p[1], p[2], p[3]);
       std::abort();
     }
   }
@@ -127,10 +127,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
   filter->SetTension(in.ConsumeFloatingPointInRange<double>(0.0, 2.0));
   filter->SetUseMonotoneLimiter(in.ConsumeBool());
   const bool reference = in.ConsumeIntegralInRange<int>(0, 7) == 0;
-  const int width = reference ? in.ConsumeIntegralInRange<int>(1, 6)
-                              : in.ConsumeIntegralInRange<int>(1, 40);
-  const int height = reference ? in.ConsumeIntegralInRange<int>(1, 6)
-                               : in.ConsumeIntegralInRange<int>(1, 40);
+  const int width =
+    reference ? in.ConsumeIntegralInRange<int>(1, 6) : in.ConsumeIntegralInRange<int>(1, 40);
+  const int height =
+    reference ? in.ConsumeIntegralInRange<int>(1, 6) : in.ConsumeIntegralInRange<int>(1, 40);
   const int interpolation = in.ConsumeIntegralInRange<int>(0, 1);
   const int opacityMode = in.ConsumeIntegralInRange<int>(0, 2);
   const int sortMode = in.ConsumeIntegralInRange<int>(0, 1);
