@@ -2,6 +2,7 @@
 
     pvpython Testing/Benchmark/benchmark.py [--scenes bluntfin comb post warped32 ...]
         [--contenders ...] [--size 512] [--timeout 600] [--out-dir benchmark-results]
+        [--accuracy accuracy-results/results.json]
 
 Every (scene, contender) runs in its own pvpython process (clean peak-memory figures; a crash
 or timeout costs one cell of the table). Per run: first-frame time including all preprocessing
@@ -11,7 +12,8 @@ building the pipeline), and this mapper's render statistics. Writes results.json
 (also printed) and steady_vs_cells.png (log-log) into --out-dir.
 
 The image error of every contender against the reference renderer is measured by
-Testing/Accuracy/accuracy.py (it takes minutes per image, too long to repeat here).
+Testing/Accuracy/accuracy.py (it takes minutes per image, too long to repeat here); pass its
+results.json with --accuracy to add a PSNR column.
 """
 import argparse
 import json
@@ -105,6 +107,9 @@ def main():
     parser.add_argument("--timeout", type=float, default=600)
     parser.add_argument("--out-dir", default="benchmark-results")
     parser.add_argument("--data-dir", default=os.path.join(ROOT, "..", "shared", "data"))
+    parser.add_argument("--accuracy", metavar="RESULTS_JSON",
+                        help="results.json of Testing/Accuracy/accuracy.py on the same scenes and "
+                             "size: adds each contender's PSNR against the reference")
     parser.add_argument("--worker", nargs=2, metavar=("SCENE", "CONTENDER"), help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.worker:
@@ -130,7 +135,11 @@ def main():
             "cpu_count": os.cpu_count(), "size": args.size}
     with open(os.path.join(args.out_dir, "results.json"), "w") as f:
         json.dump({"meta": meta, "results": results}, f, indent=1)
-    md = table(results, meta)
+    accuracy = {}
+    if args.accuracy:
+        with open(args.accuracy) as f:
+            accuracy = json.load(f)["results"]
+    md = table(results, meta, accuracy)
     with open(os.path.join(args.out_dir, "results.md"), "w") as f:
         f.write(md)
     print(md)
@@ -141,17 +150,28 @@ def fmt(v, unit=""):
     return "%.2f%s" % (v, unit) if isinstance(v, (int, float)) else str(v)
 
 
-def table(results, meta):
-    lines = ["Benchmark %s, %s, %d cores, %d² image. Times in seconds, memory in MB." % (
-        meta["date"], meta["machine"], meta["cpu_count"], meta["size"]), "",
-        "| scene | contender | first frame | steady frame | peak memory added | notes |",
-        "|---|---|---|---|---|---|"]
+# The accuracy script's image for each benchmark contender (the filter's cells render the
+# structured grid's image).
+ACCURACY_IMAGE = {"bezier-tricubic": "bezier-tricubic-physical-step1",
+                  "bezier-cells-tricubic": "bezier-tricubic-physical-step1",
+                  "bezier-trilinear": "bezier-trilinear-physical-step1"}
+
+
+def table(results, meta, accuracy=None):
+    accuracy = accuracy or {}
+    lines = ["Benchmark %s, %s, %d cores, %d² image. Times in seconds, memory in MB; PSNR (dB) "
+             "against the reference renderer (Testing/Accuracy), where measured." % (
+                 meta["date"], meta["machine"], meta["cpu_count"], meta["size"]), "",
+             "| scene | contender | first frame | steady frame | peak memory added | PSNR | notes |",
+             "|---|---|---|---|---|---|---|"]
     for scene, row in results.items():
         for contender, r in row.items():
             if "first_s" not in r:
-                lines.append("| %s | %s | – | – | – | %s |" % (scene, contender,
-                                                            r.get("failed", r.get("skipped"))))
+                lines.append("| %s | %s | – | – | – | – | %s |" % (
+                    scene, contender, r.get("failed", r.get("skipped"))))
                 continue
+            acc = accuracy.get(scene, {}).get(ACCURACY_IMAGE.get(contender, contender), {})
+            psnr = "%.1f" % acc["psnr"] if "psnr" in acc else "–"
             note = ""
             if "threads_1_s" in r:
                 note = "1 thread %.2f s, 2 threads %.2f s (×%.2f)" % (
@@ -160,8 +180,9 @@ def table(results, meta):
                 note += "%s%.0f B/cell state, %.1f M segments/s" % (
                     "; " if note else "", r["stats"]["state_bytes_per_cell"],
                     r["stats"]["segments_per_second"] / 1e6)
-            lines.append("| %s | %s | %s | %s | %s | %s |" % (
-                scene, contender, fmt(r["first_s"]), fmt(r["steady_s"]), fmt(r["peak_mb"]), note))
+            lines.append("| %s | %s | %s | %s | %s | %s | %s |" % (
+                scene, contender, fmt(r["first_s"]), fmt(r["steady_s"]), fmt(r["peak_mb"]), psnr,
+                note))
     lines += ["", "Ratios (this mapper / projected tetrahedra; goals: tricubic steady ≤ 0.5, "
               "trilinear steady ≤ 0.25, first frame ≤ 1):", ""]
     for scene, row in results.items():
