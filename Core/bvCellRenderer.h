@@ -380,14 +380,37 @@ public:
             return;
           }
           this->Stamp[l] = r;
-          const Hit& exit = this->Exit[l];
+          const Hit hit{ d, s, wq };
+          uint8_t& faces = this->FaceHitCount[l];
+          Hit& exit = this->Exit[l];
+          Hit& prev = this->Prev[l];
+          if (faces == 1 || faces == OpenExit)
+          {
+            // One face hit only: the other lies in a sliver between two faces of this cell that
+            // tessellate their shared edge differently. The sheets stand in for the missing
+            // face: the nearest sheet hit in front of the face hit as the entry, or the hits
+            // behind it extending the path (the last one as the exit).
+            if (faces == 1 && d < exit.D)
+            {
+              faces = 2;
+              this->Entry[l] = prev = hit;
+            }
+            else if (d > exit.D)
+            {
+              if (std::isnan(prev.D))
+                prev = this->Entry[l];
+              faces = OpenExit;
+              exit = hit;
+              composite(l, x, y, prev, hit);
+            }
+            return;
+          }
           if (!(exit.D > this->Entry[l].D))
             return; // outside the cell's faces (a sliver of the tessellation)
-          Hit& prev = this->Prev[l];
           if (std::isnan(prev.D))
             prev = this->Entry[l];
           if (d > prev.D && d < exit.D)
-            composite(l, x, y, prev, Hit{ d, s, wq });
+            composite(l, x, y, prev, hit);
         });
     }
     // 8. The last segment of every pixel: to the exit.
@@ -706,6 +729,7 @@ private:
   std::vector<Hit> Entry, Exit, Prev;
   std::vector<Hit> FaceHits, GapStart, GapEnd;
   std::vector<uint8_t> FaceHitCount;
+  static constexpr uint8_t OpenExit = 6; ///< one face hit, the exit taken from the sheets
   std::vector<int> Stamp;
 };
 

@@ -24,8 +24,16 @@ if (BEZIERVOLUME_XVFB_RUN)
   list(APPEND _bv_mpi_x ${BEZIERVOLUME_XVFB_RUN} -a -s "-ac -screen 0 1024x768x24")
 endif ()
 
+# Any test's process can meet the same failure when several X clients start at once (seen as
+# a SIGABRT in vtkXOpenGLRenderWindow::CreateAWindow after "bad X server connection", mostly
+# when two test suites share a machine): every test is retried once on that message only.
+set(_bv_x_retry)
+if (BEZIERVOLUME_SYSTEM_PYTHON)
+  set(_bv_x_retry ${BEZIERVOLUME_SYSTEM_PYTHON} "${_bv_test_dir}/retry_on_x_failure.py")
+endif ()
+
 function (bezier_volume_test name)
-  add_test(NAME ${name} COMMAND ${ARGN})
+  add_test(NAME ${name} COMMAND ${_bv_x_retry} ${ARGN})
   set_tests_properties(${name} PROPERTIES
     ENVIRONMENT "${_bv_env}"
     SKIP_RETURN_CODE 125
