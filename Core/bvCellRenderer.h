@@ -277,7 +277,12 @@ public:
             dataVar = std::max(dataVar, dv);
         }
     const double scale = settings.StepScale > 0.0 ? settings.StepScale : 1.0;
-    const int maxSteps = std::max(settings.MaxSteps, 1);
+    // A cell reaching behind the near plane has no bounded projection: it gets the maximum,
+    // itself bounded by the image (half its larger side, at least 8), so that a camera inside
+    // the volume costs work in proportion to the pixels, not MaxSteps^3 per cell.
+    const int maxSteps = allInFront ? std::max(settings.MaxSteps, 1)
+                                    : std::min(std::max(settings.MaxSteps, 1),
+                                        std::max(8, std::max(frame.Width, frame.Height) / 2));
     auto steps = [&](double n) { return StepCount(n, maxSteps, allInFront); };
     const int nu = steps(screenLen[0] * scale), nv = steps(screenLen[1] * scale);
     const double range = tf.GetRangeMax() - tf.GetRangeMin();
