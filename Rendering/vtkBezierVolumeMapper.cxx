@@ -148,6 +148,35 @@ public:
       : static_cast<vtkIdType>(this->CellIds.size());
   }
 
+  /// Per cell of this frame (on vtkSMPTools threads): Active (control points finite, not
+  /// skipped), its screen box and its depth key (smallest view depth of its control points).
+  void CellBoxes(bool trilinear, double beta, bool limit)
+  {
+    const vtkIdType ncells = this->NumberOfCells();
+    this->Key.assign(static_cast<size_t>(ncells), 0.f);
+    this->Box.assign(static_cast<size_t>(ncells), CompactRect{});
+    this->Active.assign(static_cast<size_t>(ncells), 0);
+    vtkSMPThreadLocal<std::vector<double>> scratch;
+    vtkSMPTools::For(0, ncells,
+      [&](vtkIdType begin, vtkIdType end)
+      {
+        std::vector<double>& s = scratch.Local();
+        double ctrl[256];
+        for (vtkIdType c = begin; c < end; ++c)
+        {
+          double minDepth = 0.0;
+          bv::PixelRect box;
+          if (this->ControlPoints(c, trilinear, beta, limit, ctrl, s) &&
+            bv::CellRenderer::CellBounds(ctrl, this->Frame, this->Frame.Bounds(), box, minDepth))
+          {
+            this->Box[c] = CompactRect(box);
+            this->Active[c] = 1;
+            this->Key[c] = static_cast<float>(minDepth);
+          }
+        }
+      });
+  }
+
   /// RenderMethod REFERENCE: the cells' rays integrated exactly, in row tiles.
   bool RenderReference(vtkBezierVolumeMapper* self, const bv::TransferFunctionTable& table,
     const bv::RenderSettings& settings, vtkRenderWindow* abortWindow);
@@ -637,28 +666,7 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
     [&]()
     {
       // Per cell: active, depth key, screen box.
-      in.Key.assign(static_cast<size_t>(ncells), 0.f);
-      in.Box.assign(static_cast<size_t>(ncells), CompactRect{});
-      in.Active.assign(static_cast<size_t>(ncells), 0);
-      vtkSMPThreadLocal<std::vector<double>> scratch;
-      vtkSMPTools::For(0, ncells,
-        [&](vtkIdType begin, vtkIdType end)
-        {
-          std::vector<double>& s = scratch.Local();
-          double ctrl[256];
-          for (vtkIdType c = begin; c < end; ++c)
-          {
-            double minDepth = 0.0;
-            bv::PixelRect box;
-            if (in.ControlPoints(c, trilinear, beta, limit, ctrl, s) &&
-              bv::CellRenderer::CellBounds(ctrl, frame, frame.Bounds(), box, minDepth))
-            {
-              in.Box[c] = CompactRect(box);
-              in.Active[c] = 1;
-              in.Key[c] = static_cast<float>(minDepth);
-            }
-          }
-        });
+      in.CellBoxes(trilinear, beta, limit);
       vtkIdType inactive = 0;
       for (uint8_t a : in.Active)
         inactive += a ? 0 : 1;
@@ -887,26 +895,7 @@ bool vtkBezierVolumeMapper::vtkInternals::RenderReference(vtkBezierVolumeMapper*
     [&]()
     {
       // Screen boxes, and for each row tile the cells that reach it.
-      in.Box.assign(static_cast<size_t>(ncells), CompactRect{});
-      in.Active.assign(static_cast<size_t>(ncells), 0);
-      vtkSMPThreadLocal<std::vector<double>> scratch;
-      vtkSMPTools::For(0, ncells,
-        [&](vtkIdType begin, vtkIdType end)
-        {
-          std::vector<double>& s = scratch.Local();
-          double ctrl[256];
-          for (vtkIdType c = begin; c < end; ++c)
-          {
-            double minDepth = 0.0;
-            bv::PixelRect box;
-            if (in.ControlPoints(c, trilinear, beta, limit, ctrl, s) &&
-              bv::CellRenderer::CellBounds(ctrl, frame, frame.Bounds(), box, minDepth))
-            {
-              in.Box[c] = CompactRect(box);
-              in.Active[c] = 1;
-            }
-          }
-        });
+      in.CellBoxes(trilinear, beta, limit);
       std::vector<std::vector<int64_t>> perTile(static_cast<size_t>(tiles));
       vtkIdType inactive = 0;
       for (vtkIdType c = 0; c < ncells; ++c)

@@ -24,8 +24,6 @@ import json
 import math
 import os
 import platform
-import shutil
-import subprocess
 import sys
 import time
 
@@ -154,16 +152,8 @@ def main():
                 continue
             spec = json.dumps({"scene": scene, "name": name, "contender": contender,
                                "options": options, "out": scene_dir})
-            # pvpython's sys.executable names a vtkpython that Debian does not ship.
-            cmd = [shutil.which("pvpython") or sys.executable, os.path.abspath(__file__),
-                   "--worker", spec, "--size", str(args.size), "--data-dir", args.data_dir]
-            try:
-                run = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
-                                     timeout=args.timeout)
-                lines = [l for l in run.stdout.decode().splitlines() if l.startswith("RESULT ")]
-                res = json.loads(lines[-1][7:]) if lines else {"failed": "exit %d" % run.returncode}
-            except subprocess.TimeoutExpired:
-                res = {"failed": "timeout after %.0f s" % args.timeout}
+            res = bc.run_worker(__file__, ["--worker", spec, "--size", str(args.size),
+                                           "--data-dir", args.data_dir], args.timeout)
             if ref and "seconds" in res:
                 ref_png = os.path.join(scene_dir, ref + ".png")
                 if os.path.exists(ref_png):

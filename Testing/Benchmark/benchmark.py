@@ -19,9 +19,7 @@ import argparse
 import json
 import os
 import platform
-import shutil
 import statistics
-import subprocess
 import sys
 import time
 
@@ -119,16 +117,9 @@ def main():
     results = {}
     for scene in args.scenes:
         for contender in args.contenders:
-            # pvpython's sys.executable names a vtkpython that Debian does not ship.
-            cmd = [shutil.which("pvpython") or sys.executable, os.path.abspath(__file__), "--worker", scene, contender,
-                   "--size", str(args.size), "--data-dir", args.data_dir]
-            try:
-                run = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
-                                     timeout=args.timeout)
-                lines = [l for l in run.stdout.decode().splitlines() if l.startswith("RESULT ")]
-                res = json.loads(lines[-1][7:]) if lines else {"failed": "exit %d" % run.returncode}
-            except subprocess.TimeoutExpired:
-                res = {"failed": "timeout after %.0f s" % args.timeout}
+            res = bv_contenders.run_worker(
+                __file__, ["--worker", scene, contender, "--size", str(args.size),
+                           "--data-dir", args.data_dir], args.timeout)
             results.setdefault(scene, {})[contender] = res
             print(scene, contender, json.dumps(res), flush=True)
     meta = {"date": time.strftime("%Y-%m-%d"), "machine": platform.node(),

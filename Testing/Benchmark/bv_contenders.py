@@ -6,7 +6,10 @@ volume mapper set up on it: this mapper (Tricubic or Trilinear, structured input
 filter's Bezier cells, forward differences or the reference) or one of VTK's paths on the
 tetrahedralized grid or on a 128^3 resampling.
 """
+import json
 import os
+import shutil
+import subprocess
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -166,3 +169,17 @@ def place_camera(ren, grid):
     cam.SetViewUp(0, 0, 1)
     ren.ResetCamera()
     return cam
+
+
+def run_worker(script, args, timeout):
+    """Runs `pvpython script args...` (a worker that prints one line "RESULT <json>") and returns
+    that JSON, or {"failed": why} on a crash, a missing result or a timeout."""
+    # pvpython's sys.executable names a vtkpython that Debian does not ship.
+    cmd = [shutil.which("pvpython") or sys.executable, os.path.abspath(script)] + list(args)
+    try:
+        run = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
+                             timeout=timeout)
+    except subprocess.TimeoutExpired:
+        return {"failed": "timeout after %.0f s" % timeout}
+    lines = [l for l in run.stdout.decode().splitlines() if l.startswith("RESULT ")]
+    return json.loads(lines[-1][7:]) if lines else {"failed": "exit %d" % run.returncode}

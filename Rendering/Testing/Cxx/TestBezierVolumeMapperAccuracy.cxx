@@ -26,18 +26,6 @@
 
 namespace
 {
-int Failures = 0;
-#define CHECK(cond, ...)                                                                           \
-  do                                                                                               \
-  {                                                                                                \
-    if (!(cond))                                                                                   \
-    {                                                                                              \
-      std::fprintf(stderr, "%d: ", __LINE__);                                                      \
-      std::fprintf(stderr, __VA_ARGS__);                                                           \
-      std::fprintf(stderr, "\n");                                                                  \
-      ++Failures;                                                                                  \
-    }                                                                                              \
-  } while (0)
 
 struct Scene
 {
@@ -77,23 +65,6 @@ bool Render(vtkBezierVolumeMapper* mapper, Scene& scene, int size, vtkFloatArray
            scene.Camera->GetProjectionTransformMatrix(1.0, -1, 1), size, size, rgba, depth) == 1;
 }
 
-// PSNR of the RGB channels (premultiplied, i.e. over black), peak 1.
-double Psnr(vtkFloatArray* a, vtkFloatArray* b, double& maxError)
-{
-  double se = 0.0;
-  maxError = 0.0;
-  const vtkIdType n = a->GetNumberOfTuples();
-  for (vtkIdType i = 0; i < n; ++i)
-    for (int k = 0; k < 3; ++k)
-    {
-      const double e = a->GetValue(4 * i + k) - b->GetValue(4 * i + k);
-      se += e * e;
-      maxError = std::max(maxError, std::fabs(e));
-    }
-  const double mse = se / (3.0 * n);
-  return mse > 0.0 ? 10.0 * std::log10(1.0 / mse) : 999.0;
-}
-
 void TestPsnr()
 {
   const int size = 256;
@@ -111,17 +82,17 @@ void TestPsnr()
       }
       ref->SetRenderMethodToReference();
       vtkNew<vtkFloatArray> a, b;
-      CHECK(Render(fd, scene, size, a), "forward differences failed");
-      CHECK(Render(ref, scene, size, b), "reference failed");
-      CHECK(ref->GetNumberOfCellsRendered() > 0 && ref->GetNumberOfSamples() > 0 &&
+      BVM_CHECK(Render(fd, scene, size, a), "forward differences failed");
+      BVM_CHECK(Render(ref, scene, size, b), "reference failed");
+      BVM_CHECK(ref->GetNumberOfCellsRendered() > 0 && ref->GetNumberOfSamples() > 0 &&
           ref->GetNumberOfSegmentsComposited() > 0,
         "reference statistics empty");
       double maxError = 0.0;
-      const double psnr = Psnr(a, b, maxError);
+      const double psnr = RgbPsnr(a, b, &maxError);
       std::printf("%s %s: PSNR %.1f dB, max error %.1f levels\n", torus ? "torus" : "warped",
         interpolation == vtkBezierVolumeMapper::TRICUBIC ? "tricubic" : "trilinear", psnr,
         255.0 * maxError);
-      CHECK(psnr >= 40.0, "%s: PSNR %.1f dB < 40", torus ? "torus" : "warped", psnr);
+      BVM_CHECK(psnr >= 40.0, "%s: PSNR %.1f dB < 40", torus ? "torus" : "warped", psnr);
     }
   }
 }
@@ -138,10 +109,10 @@ void TestStructuredEqualsBezier()
   structured->SetRenderMethodToReference();
   bezier->SetRenderMethodToReference();
   vtkNew<vtkFloatArray> a, b;
-  CHECK(Render(structured, scene, 48, a) && Render(bezier, scene, 48, b), "render failed");
+  BVM_CHECK(Render(structured, scene, 48, a) && Render(bezier, scene, 48, b), "render failed");
   double maxError = 0.0;
-  Psnr(a, b, maxError);
-  CHECK(maxError < 1e-5, "structured and Bezier references differ by %g", maxError);
+  RgbPsnr(a, b, &maxError);
+  BVM_CHECK(maxError < 1e-5, "structured and Bezier references differ by %g", maxError);
 }
 
 class Observer : public vtkCommand
@@ -178,25 +149,26 @@ void TestModesProgressAbort()
   mapper->AddObserver(vtkCommand::ErrorEvent, errors);
   mapper->SetOpacityModeToNone();
   vtkNew<vtkFloatArray> rgba;
-  CHECK(!Render(mapper, scene, 32, rgba), "None opacity rendered by the reference");
-  CHECK(errors->Errors == 1 && errors->Message.find("Physical and PerLayer") != std::string::npos,
+  BVM_CHECK(!Render(mapper, scene, 32, rgba), "None opacity rendered by the reference");
+  BVM_CHECK(
+    errors->Errors == 1 && errors->Message.find("Physical and PerLayer") != std::string::npos,
     "no clear error for None (%d errors)", errors->Errors);
   mapper->SetOpacityModeToPerLayer();
-  CHECK(Render(mapper, scene, 32, rgba), "PerLayer reference failed");
+  BVM_CHECK(Render(mapper, scene, 32, rgba), "PerLayer reference failed");
 
   mapper->SetOpacityModeToPhysical();
   vtkNew<Observer> progress;
   const unsigned long tag = mapper->AddObserver(vtkCommand::ProgressEvent, progress);
-  CHECK(Render(mapper, scene, 64, rgba), "reference failed");
-  CHECK(progress->Events > 5 && progress->Last == 1.0, "progress: %d events, last %g",
+  BVM_CHECK(Render(mapper, scene, 64, rgba), "reference failed");
+  BVM_CHECK(progress->Events > 5 && progress->Last == 1.0, "progress: %d events, last %g",
     progress->Events, progress->Last);
   mapper->RemoveObserver(tag);
   vtkNew<Observer> abort;
   abort->AbortAt = 0.5;
   mapper->AddObserver(vtkCommand::ProgressEvent, abort);
-  CHECK(!Render(mapper, scene, 64, rgba), "aborted reference reported success");
-  CHECK(abort->Events < progress->Events, "abort did not stop the render early (%d of %d events)",
-    abort->Events, progress->Events);
+  BVM_CHECK(!Render(mapper, scene, 64, rgba), "aborted reference reported success");
+  BVM_CHECK(abort->Events < progress->Events,
+    "abort did not stop the render early (%d of %d events)", abort->Events, progress->Events);
 }
 } // namespace
 
@@ -205,5 +177,5 @@ int TestBezierVolumeMapperAccuracy(int, char*[])
   TestModesProgressAbort();
   TestStructuredEqualsBezier();
   TestPsnr();
-  return Failures == 0 ? 0 : 1;
+  return MapperTestFailures() == 0 ? 0 : 1;
 }

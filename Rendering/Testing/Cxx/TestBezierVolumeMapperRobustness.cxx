@@ -44,18 +44,6 @@
 
 namespace
 {
-int Failures = 0;
-#define CHECK(cond, ...)                                                                           \
-  do                                                                                               \
-  {                                                                                                \
-    if (!(cond))                                                                                   \
-    {                                                                                              \
-      std::fprintf(stderr, "%d: ", __LINE__);                                                      \
-      std::fprintf(stderr, __VA_ARGS__);                                                           \
-      std::fprintf(stderr, "\n");                                                                  \
-      ++Failures;                                                                                  \
-    }                                                                                              \
-  } while (0)
 
 class Messages : public vtkCommand
 {
@@ -131,7 +119,7 @@ double Render(vtkBezierVolumeMapper* mapper, vtkCamera* camera, int size, bool& 
     valid = valid && p[0] <= p[3] + 1e-4f && p[1] <= p[3] + 1e-4f && p[2] <= p[3] + 1e-4f;
     sum += p[3];
   }
-  CHECK(valid, "image not finite / premultiplied in [0, 1]");
+  BVM_CHECK(valid, "image not finite / premultiplied in [0, 1]");
   if (out)
     out->DeepCopy(rgba);
   return sum;
@@ -164,14 +152,14 @@ void TestNonFinite()
     auto mapper = Mapper(grid, m);
     bool ok = false;
     const double sum = Render(mapper, cam.C, 48, ok);
-    CHECK(ok && sum > 10.0, "non-finite %d: nothing rendered (%g)", which, sum);
-    CHECK(mapper->GetNumberOfCellsSkipped() == 8 && m->Warning("8 cells skipped"),
+    BVM_CHECK(ok && sum > 10.0, "non-finite %d: nothing rendered (%g)", which, sum);
+    BVM_CHECK(mapper->GetNumberOfCellsSkipped() == 8 && m->Warning("8 cells skipped"),
       "non-finite %d: %lld skipped, warnings '%s'", which,
       static_cast<long long>(mapper->GetNumberOfCellsSkipped()), m->Warnings.c_str());
     double p[3];
     grid->GetPoint(1 + 4 + 16, p);
     const double v = grid->GetPointData()->GetScalars()->GetTuple1(1 + 4 + 16);
-    CHECK(which >= 2 ? !std::isfinite(v) : !std::isfinite(p[0] + p[2]), "input modified");
+    BVM_CHECK(which >= 2 ? !std::isfinite(v) : !std::isfinite(p[0] + p[2]), "input modified");
   }
 }
 
@@ -191,8 +179,9 @@ void TestInvertedAndDegenerate()
     auto mapper = Mapper(grid, m);
     bool ok = false;
     const double sum = Render(mapper, cam.C, 48, ok);
-    CHECK(ok && sum > 10.0, "inverted: nothing rendered");
-    CHECK(m->Warning("inverted or of zero volume"), "inverted: warnings '%s'", m->Warnings.c_str());
+    BVM_CHECK(ok && sum > 10.0, "inverted: nothing rendered");
+    BVM_CHECK(
+      m->Warning("inverted or of zero volume"), "inverted: warnings '%s'", m->Warnings.c_str());
   }
   {
     // A zero-volume layer: the k = 1 and k = 2 nodes coincide.
@@ -206,8 +195,8 @@ void TestInvertedAndDegenerate()
     auto mapper = Mapper(grid, m);
     bool ok = false;
     const double sum = Render(mapper, cam.C, 48, ok);
-    CHECK(ok && sum > 10.0, "zero volume: nothing rendered");
-    CHECK(
+    BVM_CHECK(ok && sum > 10.0, "zero volume: nothing rendered");
+    BVM_CHECK(
       m->Warning("inverted or of zero volume"), "zero volume: warnings '%s'", m->Warnings.c_str());
   }
   {
@@ -222,8 +211,8 @@ void TestInvertedAndDegenerate()
     auto mapper = Mapper(grid, m);
     bool ok = false;
     const double sum = Render(mapper, cam.C, 48, ok);
-    CHECK(ok && sum > 10.0, "folded: nothing rendered");
-    CHECK(mapper->GetNumberOfCellsRendered() == 125, "folded: %lld cells rendered",
+    BVM_CHECK(ok && sum > 10.0, "folded: nothing rendered");
+    BVM_CHECK(mapper->GetNumberOfCellsRendered() == 125, "folded: %lld cells rendered",
       static_cast<long long>(mapper->GetNumberOfCellsRendered()));
   }
 }
@@ -235,7 +224,7 @@ void TestThinAndEmpty()
   bool ok = false;
   {
     auto mapper = Mapper(Grid(5, 5, 2), m); // one cell thick: renders
-    CHECK(Render(mapper, cam.C, 32, ok) > 1.0 && ok && mapper->GetNumberOfCellsRendered() == 16,
+    BVM_CHECK(Render(mapper, cam.C, 32, ok) > 1.0 && ok && mapper->GetNumberOfCellsRendered() == 16,
       "one-cell-thick grid: %lld cells",
       static_cast<long long>(mapper->GetNumberOfCellsRendered()));
   }
@@ -243,14 +232,14 @@ void TestThinAndEmpty()
   {
     auto mapper = Mapper(Grid(5, 5, 1), m); // 2-D
     Render(mapper, cam.C, 16, ok);
-    CHECK(!ok && !m->Errors.empty(), "2-D grid: rendered or no error");
+    BVM_CHECK(!ok && !m->Errors.empty(), "2-D grid: rendered or no error");
   }
   m->Clear();
   {
     vtkNew<vtkStructuredGrid> empty;
     auto mapper = Mapper(empty, m);
     Render(mapper, cam.C, 16, ok);
-    CHECK(!ok && !m->Errors.empty(), "empty grid: rendered or no error");
+    BVM_CHECK(!ok && !m->Errors.empty(), "empty grid: rendered or no error");
   }
   m->Clear();
   {
@@ -263,7 +252,7 @@ void TestThinAndEmpty()
     ug->GetPointData()->SetScalars(s);
     auto mapper = Mapper(ug, m);
     Render(mapper, cam.C, 16, ok);
-    CHECK(!ok && m->Error("no cells"), "no cells: '%s'", m->Errors.c_str());
+    BVM_CHECK(!ok && m->Error("no cells"), "no cells: '%s'", m->Errors.c_str());
   }
   m->Clear();
   {
@@ -272,7 +261,8 @@ void TestThinAndEmpty()
       grid->BlankPoint(p);
     auto mapper = Mapper(grid, m);
     const double sum = Render(mapper, cam.C, 16, ok);
-    CHECK(sum == 0.0 && m->Warning("8 cells skipped") && mapper->GetNumberOfCellsRendered() == 0,
+    BVM_CHECK(
+      sum == 0.0 && m->Warning("8 cells skipped") && mapper->GetNumberOfCellsRendered() == 0,
       "all blanked: alpha %g, warnings '%s'", sum, m->Warnings.c_str());
   }
 }
@@ -310,7 +300,7 @@ void TestBadArrays()
     ug->GetCellData()->SetHigherOrderDegrees(degrees);
     auto mapper = Mapper(ug, m);
     const double sum = Render(mapper, cam.C, 32, ok);
-    CHECK(ok && sum > 1.0 && mapper->GetNumberOfCellsRendered() == 1 &&
+    BVM_CHECK(ok && sum > 1.0 && mapper->GetNumberOfCellsRendered() == 1 &&
         m->Warning("not matching their point count"),
       "degrees mismatch: %lld cells, warnings '%s'",
       static_cast<long long>(mapper->GetNumberOfCellsRendered()), m->Warnings.c_str());
@@ -326,11 +316,11 @@ void TestBadArrays()
     auto mapper = Mapper(grid, m);
     mapper->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "Names");
     Render(mapper, cam.C, 16, ok);
-    CHECK(!ok && !m->Errors.empty(), "string scalars: rendered or no error");
+    BVM_CHECK(!ok && !m->Errors.empty(), "string scalars: rendered or no error");
     m->Clear();
     mapper->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "Missing");
     Render(mapper, cam.C, 16, ok);
-    CHECK(!ok && !m->Errors.empty(), "missing array: rendered or no error");
+    BVM_CHECK(!ok && !m->Errors.empty(), "missing array: rendered or no error");
   }
   m->Clear();
   {
@@ -338,7 +328,7 @@ void TestBadArrays()
     auto grid = Grid(3, 3, 3, [](int, int, int, double*, double& v) { v = 0.7; });
     auto mapper = Mapper(grid, m);
     const double sum = Render(mapper, cam.C, 32, ok);
-    CHECK(ok && sum > 1.0 && m->Errors.empty(), "constant data: alpha %g, errors '%s'", sum,
+    BVM_CHECK(ok && sum > 1.0 && m->Errors.empty(), "constant data: alpha %g, errors '%s'", sum,
       m->Errors.c_str());
   }
 #ifndef BEZIERVOLUME_SANITIZE
@@ -348,30 +338,17 @@ void TestBadArrays()
     auto mapper = Mapper(Grid(3, 3, 3), m);
     vtkNew<vtkFloatArray> rgba;
     const int big = 2000000;
-    CHECK(mapper->RenderImage(HueRampProperty(0, 1, 0.5, 1), cam.C->GetModelViewTransformMatrix(),
-            cam.C->GetProjectionTransformMatrix(1.0, -1, 1), big, big, rgba, nullptr) == 0 &&
+    BVM_CHECK(
+      mapper->RenderImage(HueRampProperty(0, 1, 0.5, 1), cam.C->GetModelViewTransformMatrix(),
+        cam.C->GetProjectionTransformMatrix(1.0, -1, 1), big, big, rgba, nullptr) == 0 &&
         m->Error("Cannot allocate"),
       "huge image: errors '%s'", m->Errors.c_str());
     // The mapper still works afterwards.
-    CHECK(Render(mapper, cam.C, 16, ok) > 0.1 && ok, "no render after the allocation failure");
+    BVM_CHECK(Render(mapper, cam.C, 16, ok) > 0.1 && ok, "no render after the allocation failure");
   }
 #else
   std::printf("huge image case skipped: AddressSanitizer aborts on allocation failure\n");
 #endif
-}
-
-// PSNR of the forward differences against the reference, RGB over black.
-double Psnr(vtkFloatArray* a, vtkFloatArray* b)
-{
-  double se = 0.0;
-  for (vtkIdType i = 0; i < a->GetNumberOfTuples(); ++i)
-    for (int k = 0; k < 3; ++k)
-    {
-      const double e = a->GetValue(4 * i + k) - b->GetValue(4 * i + k);
-      se += e * e;
-    }
-  const double mse = se / (3.0 * a->GetNumberOfTuples());
-  return mse > 0.0 ? 10.0 * std::log10(1.0 / mse) : 99.0;
 }
 
 void TestCameras()
@@ -402,12 +379,12 @@ void TestCameras()
     auto mapper = Mapper(source->GetOutput(), m);
     bool ok = false;
     const double sum = Render(mapper, cam.C, 64, ok, fd);
-    CHECK(ok && sum > 10.0, "%s: nothing rendered", c.Name);
+    BVM_CHECK(ok && sum > 10.0, "%s: nothing rendered", c.Name);
     mapper->SetRenderMethodToReference();
     Render(mapper, cam.C, 64, ok, ref);
-    const double psnr = Psnr(fd, ref);
+    const double psnr = RgbPsnr(fd, ref);
     std::printf("%s camera: PSNR %.1f dB against the reference\n", c.Name, psnr);
-    CHECK(psnr >= c.MinPsnr, "%s: PSNR %.1f dB", c.Name, psnr);
+    BVM_CHECK(psnr >= c.MinPsnr, "%s: PSNR %.1f dB", c.Name, psnr);
   }
   {
     // Extreme zoom: a 0.05 degree view angle, one cell far larger than the screen.
@@ -420,11 +397,11 @@ void TestCameras()
     Render(mapper, cam.C, 32, ok);
     // At most MaximumStepsPerAxis^3 samples per cell and screen band (up to 4 per thread).
     const double bound = double(mapper->GetNumberOfCellsRendered()) * 65.0 * 65.0 * 64.0 * 4.0;
-    CHECK(ok && mapper->GetNumberOfSamples() <= bound, "zoom: %lld samples for %lld cells",
+    BVM_CHECK(ok && mapper->GetNumberOfSamples() <= bound, "zoom: %lld samples for %lld cells",
       static_cast<long long>(mapper->GetNumberOfSamples()),
       static_cast<long long>(mapper->GetNumberOfCellsRendered()));
   }
-  CHECK(m->Errors.empty(), "camera errors: '%s'", m->Errors.c_str());
+  BVM_CHECK(m->Errors.empty(), "camera errors: '%s'", m->Errors.c_str());
 }
 
 void TestWindows()
@@ -460,14 +437,14 @@ void TestWindows()
     win->Render();
     vtkNew<vtkUnsignedCharArray> pixels;
     win->GetRGBACharPixelData(0, 0, size[0] - 1, size[1] - 1, 0, pixels);
-    CHECK(pixels->GetNumberOfTuples() == size[0] * size[1], "window %dx%d: wrong pixel count",
+    BVM_CHECK(pixels->GetNumberOfTuples() == size[0] * size[1], "window %dx%d: wrong pixel count",
       size[0], size[1]);
     if (size[0] > 1)
       for (int r = 0; r < 2; ++r)
-        CHECK(mappers[r]->GetNumberOfCellsRendered() > 0, "window %dx%d: renderer %d drew nothing",
-          size[0], size[1], r);
+        BVM_CHECK(mappers[r]->GetNumberOfCellsRendered() > 0,
+          "window %dx%d: renderer %d drew nothing", size[0], size[1], r);
   }
-  CHECK(m->Errors.empty(), "window errors: '%s'", m->Errors.c_str());
+  BVM_CHECK(m->Errors.empty(), "window errors: '%s'", m->Errors.c_str());
 }
 } // namespace
 
@@ -479,5 +456,5 @@ int TestBezierVolumeMapperRobustness(int, char*[])
   TestBadArrays();
   TestCameras();
   TestWindows();
-  return Failures == 0 ? 0 : 1;
+  return MapperTestFailures() == 0 ? 0 : 1;
 }

@@ -4,10 +4,15 @@
 #define bvMapperTestUtilities_h
 
 #include "vtkColorTransferFunction.h"
+#include "vtkFloatArray.h"
 #include "vtkNew.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkSmartPointer.h"
 #include "vtkVolumeProperty.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 
 /// The paper's hue ramp (blue low -> red high) and a linear opacity ramp over [lo, hi].
 inline vtkSmartPointer<vtkVolumeProperty> HueRampProperty(
@@ -27,6 +32,45 @@ inline vtkSmartPointer<vtkVolumeProperty> HueRampProperty(
   property->SetScalarOpacityUnitDistance(unitDistance);
   property->SetInterpolationTypeToLinear();
   return property;
+}
+
+/// Failed checks of this test process.
+inline int& MapperTestFailures()
+{
+  static int failures = 0;
+  return failures;
+}
+
+/// printf-style check: reports file, line and message, counts the failure, goes on.
+#define BVM_CHECK(cond, ...)                                                                       \
+  do                                                                                               \
+  {                                                                                                \
+    if (!(cond))                                                                                   \
+    {                                                                                              \
+      std::fprintf(stderr, "%s:%d: ", __FILE__, __LINE__);                                         \
+      std::fprintf(stderr, __VA_ARGS__);                                                           \
+      std::fprintf(stderr, "\n");                                                                  \
+      ++MapperTestFailures();                                                                      \
+    }                                                                                              \
+  } while (0)
+
+/// PSNR (dB, peak 1) of the RGB channels of two premultiplied RGBA images (i.e. over black, as
+/// a window shows them); the largest channel difference in maxError if given.
+inline double RgbPsnr(vtkFloatArray* a, vtkFloatArray* b, double* maxError = nullptr)
+{
+  double se = 0.0, worst = 0.0;
+  const vtkIdType n = a->GetNumberOfTuples();
+  for (vtkIdType i = 0; i < n; ++i)
+    for (int k = 0; k < 3; ++k)
+    {
+      const double e = a->GetValue(4 * i + k) - b->GetValue(4 * i + k);
+      se += e * e;
+      worst = std::max(worst, std::fabs(e));
+    }
+  if (maxError)
+    *maxError = worst;
+  const double mse = se / (3.0 * std::max<vtkIdType>(n, 1));
+  return mse > 0.0 ? 10.0 * std::log10(1.0 / mse) : 99.0;
 }
 
 #endif
