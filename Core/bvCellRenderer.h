@@ -657,21 +657,31 @@ private:
       Basis(fn[dir], this->Bases[dir]);
     }
     this->Mesh.resize(static_cast<size_t>(fn[0] + 1) * (fn[1] + 1));
+    // Factorised by direction: the four curves of the row q first, then a point on them (the
+    // same arithmetic in both cells of a shared face, whose canonical net is the same).
+    double cnet[16][NC];
+    for (int i = 0; i < 16; ++i)
+      for (int ch = 0; ch < NC; ++ch)
+        cnet[i][ch] = oc[NC * best[i] + ch];
     for (int q = 0; q <= fn[1]; ++q)
+    {
+      double row[4][NC];
+      const double* wb = &this->Bases[1][4 * static_cast<size_t>(q)];
+      for (int a = 0; a < 4; ++a)
+        for (int ch = 0; ch < NC; ++ch)
+          row[a][ch] = wb[0] * cnet[a][ch] + wb[1] * cnet[a + 4][ch] + wb[2] * cnet[a + 8][ch] +
+            wb[3] * cnet[a + 12][ch];
       for (int p = 0; p <= fn[0]; ++p)
       {
-        double val[NC] = { 0, 0, 0, 0, 0, 0 };
-        for (int b = 0; b < 4; ++b)
-          for (int a = 0; a < 4; ++a)
-          {
-            const double wgt = this->Bases[0][4 * p + a] * this->Bases[1][4 * q + b];
-            const double* c = oc + NC * best[a + 4 * b];
-            for (int ch = 0; ch < NC; ++ch)
-              val[ch] += wgt * c[ch];
-          }
+        const double* wa = &this->Bases[0][4 * static_cast<size_t>(p)];
+        double val[NC];
+        for (int ch = 0; ch < NC; ++ch)
+          val[ch] =
+            wa[0] * row[0][ch] + wa[1] * row[1][ch] + wa[2] * row[2][ch] + wa[3] * row[3][ch];
         this->Project(frame, val, static_cast<float>(val[5]),
           this->Mesh[static_cast<size_t>(q) * (fn[0] + 1) + p]);
       }
+    }
   }
 
   static void Project(const Frame& frame, const double* val, float wp, RasterVertex& out)

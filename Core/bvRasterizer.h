@@ -57,8 +57,11 @@ inline bool SetScreenPosition(RasterVertex& v, double x, double y)
     v.Valid = false; // also NaN
     return false;
   }
-  v.X = static_cast<int64_t>(std::llround(x * SubPixelScale));
-  v.Y = static_cast<int64_t>(std::llround(y * SubPixelScale));
+  // Round half away from zero; an inline cast instead of llround() (a libm call, 5% of a
+  // frame). Any fixed rounding keeps the mesh watertight: shared vertices round alike.
+  const double sx = x * SubPixelScale, sy = y * SubPixelScale;
+  v.X = static_cast<int64_t>(sx + (sx >= 0.0 ? 0.5 : -0.5));
+  v.Y = static_cast<int64_t>(sy + (sy >= 0.0 ? 0.5 : -0.5));
   return true;
 }
 
