@@ -437,6 +437,19 @@ public:
     return true;
   }
 
+  /// Sum over the 16 control-point rows along each parametric axis of (last - first): the
+  /// cell's mean edge directions (times 16).
+  static void EdgeSums(const glm::dvec3* pos, glm::dvec3 edge[3])
+  {
+    for (int axis = 0; axis < 3; ++axis)
+    {
+      edge[axis] = glm::dvec3(0.0);
+      for (int j = 0; j < 4; ++j)
+        for (int k = 0; k < 4; ++k)
+          edge[axis] += pos[AxisIndex(axis, 3, j, k)] - pos[AxisIndex(axis, 0, j, k)];
+    }
+  }
+
   /**
    * The sheet axis of a cell from its 64 control points in view coordinates: the parametric
    * axis most along the view ray through the cell's centre (the mean control point; -z in
@@ -450,15 +463,13 @@ public:
     centre /= 64.0;
     const glm::dvec3 ray =
       parallel || glm::length(centre) == 0.0 ? glm::dvec3(0, 0, -1) : glm::normalize(centre);
+    glm::dvec3 edge[3];
+    EdgeSums(viewPos, edge);
     double along[3];
     for (int axis = 0; axis < 3; ++axis)
     {
-      glm::dvec3 e(0.0);
-      for (int j = 0; j < 4; ++j)
-        for (int k = 0; k < 4; ++k)
-          e += viewPos[AxisIndex(axis, 3, j, k)] - viewPos[AxisIndex(axis, 0, j, k)];
-      const double len = glm::length(e);
-      along[axis] = len > 0.0 ? glm::dot(e, ray) / len : 0.0;
+      const double len = glm::length(edge[axis]);
+      along[axis] = len > 0.0 ? glm::dot(edge[axis], ray) / len : 0.0;
     }
     int w = 0;
     for (int axis = 1; axis < 3; ++axis)

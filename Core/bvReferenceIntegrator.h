@@ -86,8 +86,10 @@ struct ReferenceCell
   glm::dvec3 SlabNormal[3];
   double SlabLo[3] = { 0, 0, 0 }, SlabHi[3] = { 0, 0, 0 };
 
-  /// From 64 control points of 4 channels in world coordinates. False when one is not finite.
-  bool Set(const double* ctrl, const Frame& frame)
+  /// From 64 control points of 4 channels in world coordinates, with the given sheet axis (a
+  /// piece of a split cell keeps its parent's) or, for sheetAxis < 0, its own. False when a
+  /// control point is not finite.
+  bool Set(const double* ctrl, const Frame& frame, int sheetAxis = -1, double axisScale = 1.0)
   {
     double minDepth = 0.0;
     if (!CellRenderer::CellBounds(ctrl, frame, frame.Bounds(), this->Box, minDepth))
@@ -107,16 +109,12 @@ struct ReferenceCell
       this->Hi = glm::max(this->Hi, view[i]);
     }
     bool away = true;
-    this->SheetAxis = CellRenderer::SheetAxis(view, frame.Parallel, away);
+    this->SheetAxis =
+      sheetAxis >= 0 ? sheetAxis : CellRenderer::SheetAxis(view, frame.Parallel, away);
+    this->AxisScale = axisScale;
     this->Scale = std::max(glm::length(this->Hi - this->Lo), 1e-300);
     glm::dvec3 edge[3];
-    for (int axis = 0; axis < 3; ++axis)
-    {
-      edge[axis] = glm::dvec3(0.0);
-      for (int j = 0; j < 4; ++j)
-        for (int k = 0; k < 4; ++k)
-          edge[axis] += view[AxisIndex(axis, 3, j, k)] - view[AxisIndex(axis, 0, j, k)];
-    }
+    CellRenderer::EdgeSums(view, edge);
     for (int axis = 0; axis < 3; ++axis)
     {
       glm::dvec3 n = glm::cross(edge[(axis + 1) % 3], edge[(axis + 2) % 3]);
@@ -210,13 +208,11 @@ inline bool SplitReferenceCell(const double* ctrl, const Frame& frame,
     if (piece.Splits >= maxSplits || !(bend[worst] > flatness * size))
     {
       out.emplace_back();
-      if (!out.back().Set(piece.C.data(), frame))
+      if (!out.back().Set(piece.C.data(), frame, axis, piece.Extent))
       {
         out.pop_back();
         return false;
       }
-      out.back().SheetAxis = axis;
-      out.back().AxisScale = piece.Extent;
       continue;
     }
     Piece lower{ {}, piece.Extent * (worst == axis ? 0.5 : 1.0), piece.Splits + 1 };

@@ -897,7 +897,7 @@ bool vtkBezierVolumeMapper::vtkInternals::RenderReference(vtkBezierVolumeMapper*
       // Screen boxes, and for each row tile the cells that reach it.
       in.CellBoxes(trilinear, beta, limit);
       std::vector<std::vector<int64_t>> perTile(static_cast<size_t>(tiles));
-      vtkIdType inactive = 0;
+      vtkIdType inactive = 0, reached = 0;
       for (vtkIdType c = 0; c < ncells; ++c)
       {
         if (!in.Active[c])
@@ -908,6 +908,7 @@ bool vtkBezierVolumeMapper::vtkInternals::RenderReference(vtkBezierVolumeMapper*
         const bv::PixelRect r = in.Box[c].Rect();
         if (r.Empty())
           continue;
+        ++reached; // its box lies in the frame: it reaches at least one tile
         for (int t = r.Y0 / tileRows; t <= (r.Y1 - 1) / tileRows && t < tiles; ++t)
           perTile[t].push_back(c);
       }
@@ -925,7 +926,6 @@ bool vtkBezierVolumeMapper::vtkInternals::RenderReference(vtkBezierVolumeMapper*
         bv::RenderStatistics Stats;
       };
       vtkSMPThreadLocal<Worker> workers;
-      std::vector<uint8_t> seen(static_cast<size_t>(ncells), 0);
       const int chunks = std::max(1, std::min(50, tiles));
       for (int chunk = 0; chunk < chunks && !aborted; ++chunk)
       {
@@ -969,15 +969,7 @@ bool vtkBezierVolumeMapper::vtkInternals::RenderReference(vtkBezierVolumeMapper*
       bv::RenderStatistics total;
       for (const Worker& w : workers)
         total.Add(w.Stats);
-      // Cells rendered: those reaching at least one tile (RenderRows counts cell-tile pairs).
-      vtkIdType reached = 0;
-      for (int t = 0; t < tiles; ++t)
-        for (int64_t c : perTile[t])
-          if (!seen[c])
-          {
-            seen[c] = 1;
-            ++reached;
-          }
+      // Cells rendered: those reaching a tile (RenderRows counts cell-tile pairs).
       self->NumberOfCellsRendered = reached;
       self->NumberOfCellsCulled = ncells - inactive - reached;
       self->NumberOfSamples = total.Samples;
