@@ -10,6 +10,7 @@
 #include "bvCatmullRom.h"
 #include "bvCellRenderer.h"
 #include "bvRasterizer.h"
+#include "bvSlabScene.h"
 #include "bvTestUtilities.h"
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -18,35 +19,16 @@
 
 namespace
 {
-const double L = 0.8, UnitDistance = 0.5, Alpha = 0.3;
-const int N = 5; // nodes per axis
-const double Fovy = 25.0, EyeZ = 3.0;
+using bvtest::EyeZ;
+using bvtest::Fovy;
+using bvtest::SetupTopCamera;
+const double L = bvtest::SlabL, UnitDistance = 0.5, Alpha = 0.3;
+const int N = bvtest::SlabN;
 
-// Node of the slab: x, y in [0, 1] warped in-plane, z in [0, L] with non-uniform layers whose
-// spacing varies across the slab; the top and bottom stay planar.
+// The shared slab with a homogeneous scalar.
 double Node(int i, int j, int k, int ch)
 {
-  const double s = double(i) / (N - 1), t = double(j) / (N - 1), r = double(k) / (N - 1);
-  switch (ch)
-  {
-    case 0:
-      return s + 0.04 * std::sin(2 * M_PI * t);
-    case 1:
-      return t + 0.04 * std::sin(2 * M_PI * s);
-    case 2:
-      return L * (r + 0.12 * std::sin(M_PI * r) * std::sin(2 * M_PI * s + 1.0) * (1 + t));
-    default:
-      return 0.5; // homogeneous scalar
-  }
-}
-
-void SetupTopCamera(bv::Frame& frame, int size, bool parallel)
-{
-  const glm::dvec3 eye(0.5, 0.5, EyeZ), centre(0.5, 0.5, 0.0);
-  const glm::dmat4 view = glm::lookAt(eye, centre, glm::dvec3(0, 1, 0));
-  const glm::dmat4 proj = parallel ? glm::ortho(-0.6, 0.6, -0.6, 0.6, 0.5, 5.0)
-                                   : glm::perspective(glm::radians(Fovy), 1.0, 0.5, 5.0);
-  frame.Setup(size, size, view, proj);
+  return ch < 3 ? bvtest::SlabNode(i, j, k, ch) : 0.5;
 }
 
 // World (x, y) of pixel (px, py)'s ray at height z.

@@ -17,6 +17,7 @@
 #include "bvCatmullRom.h"
 #include "bvCellRenderer.h"
 #include "bvReferenceIntegrator.h"
+#include "bvSlabScene.h"
 #include "bvTestUtilities.h"
 #include "bvVisibility.h"
 
@@ -26,34 +27,16 @@
 
 namespace
 {
-const double L = 0.8, UnitDistance = 0.5, K = 2.0;
-const int N = 5;
-const double Fovy = 25.0, EyeZ = 3.0;
+using bvtest::EyeZ;
+using bvtest::SetupTopCamera;
+const double L = bvtest::SlabL, UnitDistance = 0.5, K = 2.0;
+const int N = bvtest::SlabN;
 
+// The shared slab whose data is its height: Catmull-Rom is linear in the node values, so
+// data == z / L everywhere.
 double Node(int i, int j, int k, int ch)
 {
-  const double s = double(i) / (N - 1), t = double(j) / (N - 1), r = double(k) / (N - 1);
-  const double z = L * (r + 0.12 * std::sin(M_PI * r) * std::sin(2 * M_PI * s + 1.0) * (1 + t));
-  switch (ch)
-  {
-    case 0:
-      return s + 0.04 * std::sin(2 * M_PI * t);
-    case 1:
-      return t + 0.04 * std::sin(2 * M_PI * s);
-    case 2:
-      return z;
-    default:
-      return z / L; // Catmull-Rom is linear in the node values: data == z / L everywhere
-  }
-}
-
-void SetupTopCamera(bv::Frame& frame, int size, bool parallel)
-{
-  const glm::dvec3 eye(0.5, 0.5, EyeZ), centre(0.5, 0.5, 0.0);
-  const glm::dmat4 view = glm::lookAt(eye, centre, glm::dvec3(0, 1, 0));
-  const glm::dmat4 proj = parallel ? glm::ortho(-0.6, 0.6, -0.6, 0.6, 0.5, 5.0)
-                                   : glm::perspective(glm::radians(Fovy), 1.0, 0.5, 5.0);
-  frame.Setup(size, size, view, proj);
+  return ch < 3 ? bvtest::SlabNode(i, j, k, ch) : bvtest::SlabNode(i, j, k, 2) / L;
 }
 
 std::vector<std::vector<double>> SlabCells()
@@ -437,19 +420,7 @@ void TestAgainstForwardDifferences()
       for (int ci = 0; ci < N - 1; ++ci)
         renderer.RenderCell(
           cells[(ck * (N - 1) + cj) * (N - 1) + ci].data(), tf, fdSettings, fd, fd.Bounds(), stats);
-  double se = 0.0;
-  int n = 0;
-  for (size_t i = 0; i < ref.Color.size(); ++i)
-  {
-    const float* p = &ref.Color[i].R;
-    const float* q = &fd.Color[i].R;
-    for (int k = 0; k < 3; ++k) // RGB over black, as a window shows it
-    {
-      se += (p[k] - q[k]) * (p[k] - q[k]);
-      ++n;
-    }
-  }
-  const double psnr = 10.0 * std::log10(1.0 / std::max(se / n, 1e-20));
+  const double psnr = bvtest::FramePsnr(ref, fd, [](double) {});
   std::printf("forward differences against the reference: PSNR %.1f dB\n", psnr);
   BV_CHECK(psnr >= 40.0, "PSNR %.1f dB", psnr);
 }
@@ -510,21 +481,14 @@ void TestNonConvexCells()
   bv::CellRenderer renderer;
   for (int64_t c : bv::MinZOrder(key))
     renderer.RenderCell(cells[c].data(), tf, fdSettings, fd, fd.Bounds(), stats);
-  double se = 0.0, worst = 0.0;
+  double worst = 0.0;
   int bad = 0;
-  for (size_t i = 0; i < ref.Color.size(); ++i)
-  {
-    double e = 0.0;
-    for (int k = 0; k < 3; ++k)
+  const double psnr = bvtest::FramePsnr(ref, fd,
+    [&](double e)
     {
-      const double d = (&ref.Color[i].R)[k] - (&fd.Color[i].R)[k];
-      se += d * d;
-      e = std::max(e, std::fabs(d));
-    }
-    worst = std::max(worst, e);
-    bad += e > 0.05;
-  }
-  const double psnr = 10.0 * std::log10(3.0 * ref.Color.size() / std::max(se, 1e-20));
+      worst = std::max(worst, e);
+      bad += e > 0.05;
+    });
   std::printf("non-convex torus cells: PSNR %.1f dB, %d pixels off by > 0.05\n", psnr, bad);
   BV_CHECK(psnr >= 45.0, "non-convex cells: PSNR %.1f dB", psnr);
   BV_CHECK(bad <= 2, "non-convex cells: %d pixels off by more than 0.05 (worst %g)", bad, worst);

@@ -368,17 +368,24 @@ void TestPerLayerCell()
   mapper->SetOpacityModeToPerLayer();
   vtkNew<vtkFloatArray> rgba;
   CHECK(Render(mapper, property, view, rgba), "cell: RenderImage failed");
+  // Pixels whose ray crosses the middle of the cells ([0.25, 0.75]^2 in x, y), and how many of
+  // them have alpha within 1e-4 of the expected value.
   int covered = 0, exact = 0;
-  for (int y = 0; y < view.Size; ++y)
-    for (int x = 0; x < view.Size; ++x)
-    {
-      const double wx = 0.5 + (2.0 * (x + 0.5) / view.Size - 1.0) * 0.6;
-      const double wy = 0.5 + (2.0 * (y + 0.5) / view.Size - 1.0) * 0.6;
-      if (wx < 0.25 || wx > 0.75 || wy < 0.25 || wy > 0.75)
-        continue;
-      ++covered;
-      exact += std::fabs(rgba->GetComponent(y * view.Size + x, 3) - 0.4) < 1e-4;
-    }
+  auto countAt = [&](double alpha)
+  {
+    covered = exact = 0;
+    for (int y = 0; y < view.Size; ++y)
+      for (int x = 0; x < view.Size; ++x)
+      {
+        const double wx = 0.5 + (2.0 * (x + 0.5) / view.Size - 1.0) * 0.6;
+        const double wy = 0.5 + (2.0 * (y + 0.5) / view.Size - 1.0) * 0.6;
+        if (wx < 0.25 || wx > 0.75 || wy < 0.25 || wy > 0.75)
+          continue;
+        ++covered;
+        exact += std::fabs(rgba->GetComponent(y * view.Size + x, 3) - alpha) < 1e-4;
+      }
+  };
+  countAt(0.4);
   CHECK(covered > 100 && exact == covered,
     "PerLayer: " << exact << " of " << covered << " pixels at alpha_voxel 0.4");
 
@@ -402,17 +409,7 @@ void TestPerLayerCell()
   mapper->SetGamma(2.0);
   CHECK(Render(mapper, property, view, rgba), "thickness: RenderImage failed");
   const double expect = 1.0 - std::pow(1.0 - 0.4, 2.0 / (2.0 * std::log(2.0)));
-  covered = exact = 0;
-  for (int y = 0; y < view.Size; ++y)
-    for (int x = 0; x < view.Size; ++x)
-    {
-      const double wx = 0.5 + (2.0 * (x + 0.5) / view.Size - 1.0) * 0.6;
-      const double wy = 0.5 + (2.0 * (y + 0.5) / view.Size - 1.0) * 0.6;
-      if (wx < 0.25 || wx > 0.75 || wy < 0.25 || wy > 0.75)
-        continue;
-      ++covered;
-      exact += std::fabs(rgba->GetComponent(y * view.Size + x, 3) - expect) < 1e-4;
-    }
+  countAt(expect);
   CHECK(covered > 100 && exact == covered,
     "thickness correction: " << exact << " of " << covered << " pixels at " << expect);
 }

@@ -166,38 +166,33 @@ void TestNonFinite()
 void TestInvertedAndDegenerate()
 {
   Camera cam(2.5, -2.0, 3.0);
+  // The k = 1 and k = 2 layers swapped: the middle layer of cells is inverted, its neighbours
+  // fold. And a zero-volume layer: the k = 1 and k = 2 nodes coincide.
+  struct Case
   {
-    // The k = 1 and k = 2 layers swapped: the middle layer of cells is inverted, its
-    // neighbours fold.
-    auto grid = Grid(4, 4, 4,
-      [](int, int, int k, double* x, double&)
-      {
-        if (k == 1 || k == 2)
-          x[2] = (3 - k) / 3.0;
-      });
+    const char* Name;
+    void (*Edit)(int, int, int, double*, double&);
+  };
+  for (const Case& c : { Case{ "inverted",
+                           [](int, int, int k, double*x, double&)
+                           {
+                             if (k == 1 || k == 2)
+                               x[2] = (3 - k) / 3.0;
+                           } },
+         Case{ "zero volume",
+           [](int, int, int k, double*x, double&)
+           {
+             if (k == 2)
+               x[2] = 1.0 / 3.0;
+           } } })
+  {
     vtkNew<Messages> m;
-    auto mapper = Mapper(grid, m);
+    auto mapper = Mapper(Grid(4, 4, 4, c.Edit), m);
     bool ok = false;
     const double sum = Render(mapper, cam.C, 48, ok);
-    BVM_CHECK(ok && sum > 10.0, "inverted: nothing rendered");
+    BVM_CHECK(ok && sum > 10.0, "%s: nothing rendered", c.Name);
     BVM_CHECK(
-      m->Warning("inverted or of zero volume"), "inverted: warnings '%s'", m->Warnings.c_str());
-  }
-  {
-    // A zero-volume layer: the k = 1 and k = 2 nodes coincide.
-    auto grid = Grid(4, 4, 4,
-      [](int, int, int k, double* x, double&)
-      {
-        if (k == 2)
-          x[2] = 1.0 / 3.0;
-      });
-    vtkNew<Messages> m;
-    auto mapper = Mapper(grid, m);
-    bool ok = false;
-    const double sum = Render(mapper, cam.C, 48, ok);
-    BVM_CHECK(ok && sum > 10.0, "zero volume: nothing rendered");
-    BVM_CHECK(
-      m->Warning("inverted or of zero volume"), "zero volume: warnings '%s'", m->Warnings.c_str());
+      m->Warning("inverted or of zero volume"), "%s: warnings '%s'", c.Name, m->Warnings.c_str());
   }
   {
     // Strongly skewed, alternating rows: tricubic cells overshoot and fold over themselves.
