@@ -54,18 +54,14 @@ def jobs(steps, perlayer):
 
 def worker(scene, name, contender, options, size, data_dir, out_dir):
     from vtkmodules.vtkIOImage import vtkPNGWriter
-    from vtkmodules.vtkRenderingCore import vtkVolume, vtkWindowToImageFilter
+    from vtkmodules.vtkRenderingCore import vtkWindowToImageFilter
     grid = bc.load_grid(scene, data_dir)
     if isinstance(grid, str):
         return {"skipped": grid}
     win, ren = bc.make_window(size)
     t0 = time.perf_counter()
     mapper, ours = bc.make_mapper(contender, grid, **options)
-    volume = vtkVolume()
-    volume.SetMapper(mapper)
-    volume.SetProperty(bc.make_property(grid))
-    ren.AddVolume(volume)
-    bc.place_camera(ren, grid)
+    bc.add_volume(ren, mapper, bc.make_property(grid), grid)
     win.Render()
     win.WaitForCompletion()
     seconds = time.perf_counter() - t0

@@ -42,7 +42,6 @@ def memory_kb(key):
 
 def worker(scene, contender, size, data_dir):
     import bv_contenders as bc
-    from vtkmodules.vtkRenderingCore import vtkVolume
 
     # The input grid (read before timing: all contenders start from the same structured grid).
     grid = bc.load_grid(scene, data_dir)
@@ -54,11 +53,7 @@ def worker(scene, contender, size, data_dir):
 
     t0 = time.perf_counter()
     mapper, ours = bc.make_mapper(contender, grid)
-    volume = vtkVolume()
-    volume.SetMapper(mapper)
-    volume.SetProperty(prop)
-    ren.AddVolume(volume)
-    cam = bc.place_camera(ren, grid)
+    cam = bc.add_volume(ren, mapper, prop, grid)
     win.Render()
     win.WaitForCompletion()
     first = time.perf_counter() - t0

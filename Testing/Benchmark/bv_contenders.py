@@ -158,6 +158,16 @@ def make_window(size):
     return win, ren
 
 
+def add_volume(ren, mapper, prop, grid):
+    """Adds a vtkVolume of mapper and prop to ren and places the fixed camera; returns it."""
+    from vtkmodules.vtkRenderingCore import vtkVolume
+    volume = vtkVolume()
+    volume.SetMapper(mapper)
+    volume.SetProperty(prop)
+    ren.AddVolume(volume)
+    return place_camera(ren, grid)
+
+
 def place_camera(ren, grid):
     """The fixed view: from (-1, -0.6, 0.8) diagonals off the centre, z up, reset to fit."""
     b = grid.GetBounds()
