@@ -323,8 +323,10 @@ public:
     }
     // A cell that is not convex along a pixel's ray (the paper's torus: a quarter turn per
     // cell) has four face hits there: in, out, in again, out. The gap between the second and
-    // third is outside the cell. Hits closer than 2% of the span (the same edge hit by two
-    // faces' tessellations) leave the pixel as a plain entry and exit.
+    // third is outside the cell. Two hits closer than 2% of the span may be one edge hit by
+    // the tessellations of both its faces: with both pairs that close (an entry and an exit,
+    // each through an edge) the pixel is a plain entry and exit; with one of them (a ray
+    // grazing a wall clips a corner of the cell on its way in or out) the gap stays.
     this->GapStart.assign(area, Hit{ std::numeric_limits<float>::quiet_NaN(), 0.f, 0.f });
     this->GapEnd.resize(area);
     for (size_t l = 0; l < area; ++l)
@@ -334,7 +336,7 @@ public:
       Hit* h = &this->FaceHits[4 * l];
       std::sort(h, h + 4, [](const Hit& a, const Hit& b) { return a.D < b.D; });
       const float min = 0.02f * (h[3].D - h[0].D);
-      if (h[1].D - h[0].D > min && h[2].D - h[1].D > min && h[3].D - h[2].D > min)
+      if (h[2].D - h[1].D > min && std::max(h[1].D - h[0].D, h[3].D - h[2].D) > min)
       {
         this->GapStart[l] = h[1];
         this->GapEnd[l] = h[2];
@@ -435,6 +437,39 @@ public:
           composite(l, x, y, prev, exit);
       }
     return true;
+  }
+
+  /**
+   * Deferred mode, for the cells of a visibility cycle (bvVisibility.h), which have no order
+   * front to back: between BeginDeferred and FlushDeferred, RenderCell keeps each ray segment
+   * as a fragment (pixel, start depth, colour, opacity) instead of compositing it, and
+   * FlushDeferred composites the fragments of each pixel sorted by depth. Cells do not
+   * overlap, so along a ray their segments are disjoint intervals and that order is exact.
+   */
+  void BeginDeferred()
+  {
+    this->Deferred = true;
+    this->Fragments.clear();
+  }
+  bool IsDeferred() const { return this->Deferred; }
+  void FlushDeferred(Frame& frame)
+  {
+    std::stable_sort(this->Fragments.begin(), this->Fragments.end(),
+      [](const Fragment& a, const Fragment& b)
+      { return a.Pixel < b.Pixel || (a.Pixel == b.Pixel && a.D < b.D); });
+    for (const Fragment& f : this->Fragments)
+    {
+      Pixel& out = frame.Color[f.Pixel];
+      if (out.Saturated())
+        continue;
+      if (!(frame.FrontDepth[f.Pixel] < std::numeric_limits<float>::infinity()))
+        frame.FrontDepth[f.Pixel] = f.D;
+      CompositeUnder(out, f.R, f.G, f.B, f.A);
+    }
+    this->Deferred = false;
+    this->Fragments.clear();
+    if (this->Fragments.capacity() > (size_t(1) << 20))
+      this->Fragments.shrink_to_fit();
   }
 
   /// Sum over the 16 control-point rows along each parametric axis of (last - first): the
@@ -705,8 +740,8 @@ private:
       SetScreenPosition(out, frame.ScreenX(val[0], val[2]), frame.ScreenY(val[1], val[2]));
   }
 
-  /// Composites the ray segment a -> b (a.D < b.D) at pixel pix.
-  static void Segment(Frame& frame, size_t pix, const Hit& a, const Hit& b,
+  /// Composites the ray segment a -> b (a.D < b.D) at pixel pix (keeps it, deferred).
+  void Segment(Frame& frame, size_t pix, const Hit& a, const Hit& b,
     const TransferFunctionTable& tf, const RenderSettings& settings, RenderStatistics& stats)
   {
     Pixel& out = frame.Color[pix];
@@ -743,10 +778,23 @@ private:
     ++stats.Composited;
     if (!(alpha > 0.0))
       return;
+    if (this->Deferred)
+    {
+      this->Fragments.push_back(Fragment{ pix, a.D, c[0], c[1], c[2], static_cast<float>(alpha) });
+      return;
+    }
     if (!(frame.FrontDepth[pix] < std::numeric_limits<float>::infinity()))
       frame.FrontDepth[pix] = a.D;
     CompositeUnder(out, c[0], c[1], c[2], static_cast<float>(alpha));
   }
+
+  struct Fragment
+  {
+    size_t Pixel;
+    float D, R, G, B, A; // start depth, straight colour, opacity
+  };
+  bool Deferred = false;
+  std::vector<Fragment> Fragments;
 
   ForwardDifferencer FD;
   std::vector<double> Sheet;

@@ -412,6 +412,9 @@ public:
     }
     // Rays grazing the cell between two samples: refine local minima of g (at the ends too,
     // where the cell touches its box).
+    bool anyInside = false;
+    for (const RayPoint& p : pts)
+      anyInside = anyInside || p.Inside();
     for (int i = K; i >= 0; --i)
     {
       const RayPoint& m = pts[i];
@@ -442,7 +445,9 @@ public:
         bound = line(i + 1, i + 2, pts[0].T);
       else if (i == K && left)
         bound = line(i - 2, i - 1, pts[K].T);
-      if (bound > 0.02)
+      // An outside local minimum beside inside samples means g is not convex here (the ray
+      // leaves the piece and comes back, e.g. through a twisted wall): always refine then.
+      if (bound > 0.02 && !anyInside)
         continue;
       const RayPoint best = tr.Graze(pts[std::max(i - 1, 0)], m, pts[std::min(i + 1, K)]);
       if (best.Inside())

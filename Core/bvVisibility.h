@@ -9,8 +9,9 @@
  *   eye point, which of the two is in front; a topological sort of that relation is a
  *   visibility order of a convex mesh. Ready cells are taken nearest first (a min-heap on the
  *   depth key), which also orders disconnected parts and non-convex meshes sensibly. Cells
- *   caught in cycles are detected and counted: when no cell is ready, the nearest cell not yet
- *   emitted is forced, so the cycle's cells come out in depth order among themselves.
+ *   caught in visibility cycles are detected, counted and grouped: the strongly connected
+ *   components of the relation are ordered instead, and a renderer composites the ray
+ *   segments of a cycle's cells sorted by depth per pixel, which is exact.
  */
 #ifndef bvVisibility_h
 #define bvVisibility_h
@@ -19,6 +20,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <numeric>
 #include <queue>
 #include <utility>
@@ -62,19 +64,104 @@ inline std::vector<int64_t> MinZOrder(const std::vector<float>& key)
   return order;
 }
 
+/// Marks of CycleMarks: a cell outside any cycle, one inside, the last of its cycle.
+enum CycleMark : uint8_t
+{
+  NotInCycle = 0,
+  InCycle = 1,
+  EndOfCycle = 2
+};
+
+/**
+ * Strongly connected components of the "in front of" graph (an edge from c to each active
+ * neighbour behind it), by Tarjan's algorithm without recursion. component[c] receives the
+ * component of each active cell (-1 for inactive ones); returns the number of components.
+ */
+template <typename Neighbour>
+int64_t FrontToBackComponents(int64_t n, const std::vector<uint8_t>& behind,
+  const std::vector<uint8_t>& active, Neighbour&& neighbour, std::vector<int64_t>& component)
+{
+  component.assign(static_cast<size_t>(n), -1);
+  std::vector<int64_t> index(static_cast<size_t>(n), -1), low(static_cast<size_t>(n), 0);
+  std::vector<int64_t> stack;
+  std::vector<uint8_t> onStack(static_cast<size_t>(n), 0);
+  std::vector<std::pair<int64_t, int>> calls; // (cell, next face to follow)
+  int64_t next = 0, components = 0;
+  auto visit = [&](int64_t c)
+  {
+    index[c] = low[c] = next++;
+    stack.push_back(c);
+    onStack[c] = 1;
+    calls.emplace_back(c, 0);
+  };
+  for (int64_t s = 0; s < n; ++s)
+  {
+    if (!active[s] || index[s] >= 0)
+      continue;
+    visit(s);
+    while (!calls.empty())
+    {
+      const int64_t c = calls.back().first;
+      const int f = calls.back().second;
+      if (f < 6)
+      {
+        ++calls.back().second;
+        if (!(behind[c] & (1u << f)))
+          continue;
+        const int64_t m = neighbour(c, f);
+        if (m < 0 || !active[m])
+          continue;
+        if (index[m] < 0)
+          visit(m);
+        else if (onStack[m])
+          low[c] = std::min(low[c], index[m]);
+        continue;
+      }
+      calls.pop_back();
+      if (!calls.empty())
+      {
+        const int64_t parent = calls.back().first;
+        low[parent] = std::min(low[parent], low[c]);
+      }
+      if (low[c] == index[c])
+      {
+        int64_t m;
+        do
+        {
+          m = stack.back();
+          stack.pop_back();
+          onStack[m] = 0;
+          component[m] = components;
+        } while (m != c);
+        ++components;
+      }
+    }
+  }
+  return components;
+}
+
 /**
  * Topological visibility order of n cells with up to 6 faces each. neighbour(c, f) is the cell
  * across face f of c or -1; front[c] has bit f set when that neighbour is in front of c (nearer
  * the viewer), behind[c] when it is behind (neither on an edge-on face). The two must agree
- * between the two cells of a face. Cells with active[c] == 0 are left out. Returns the number
- * of cells that had to be forced out of cycles; order receives the active cells front to back.
+ * between the two cells of a face. Cells with active[c] == 0 are left out; order receives the
+ * active cells front to back, ready cells nearest (smallest key) first.
+ *
+ * Visibility cycles (cells each partly in front of the next, around a loop) have no order.
+ * When one is met, the strongly connected components of the relation become the units of the
+ * order instead (a component after every component in front of it); the cells of a component
+ * of more than one cell come out together, by key, and cycle[p] marks them (InCycle, the last
+ * one EndOfCycle) so that a renderer can composite their ray segments in depth order per pixel
+ * (CellRenderer's deferred mode). Returns the number of cells in cycles.
  */
 template <typename Neighbour>
 int64_t TopologicalOrder(int64_t n, const std::vector<float>& key,
   const std::vector<uint8_t>& front, const std::vector<uint8_t>& behind,
-  const std::vector<uint8_t>& active, Neighbour&& neighbour, std::vector<int64_t>& order)
+  const std::vector<uint8_t>& active, Neighbour&& neighbour, std::vector<int64_t>& order,
+  std::vector<uint8_t>& cycle)
 {
   order.clear();
+  cycle.clear();
   std::vector<uint8_t> waiting(static_cast<size_t>(n), 0); // in-degree, <= 6
   int64_t count = 0;
   using Entry = std::pair<float, int64_t>;
@@ -97,46 +184,88 @@ int64_t TopologicalOrder(int64_t n, const std::vector<float>& key,
       ready.push(Entry(key[c], c));
   }
   order.reserve(static_cast<size_t>(count));
-  std::vector<uint8_t> emitted(static_cast<size_t>(n), 0);
-  std::vector<int64_t> byKey; // built on the first cycle only
-  size_t cursor = 0;
-  int64_t forced = 0;
-  while (static_cast<int64_t>(order.size()) < count)
+  while (!ready.empty())
   {
-    int64_t c = -1;
-    while (!ready.empty() && c < 0)
-    {
-      const int64_t t = ready.top().second;
-      ready.pop();
-      if (!emitted[t])
-        c = t;
-    }
-    if (c < 0)
-    {
-      // A cycle: force the nearest cell not yet emitted.
-      if (byKey.empty())
-      {
-        byKey = MinZOrder(key);
-      }
-      while (cursor < byKey.size() && (emitted[byKey[cursor]] || !active[byKey[cursor]]))
-        ++cursor;
-      c = byKey[cursor];
-      ++forced;
-    }
-    emitted[c] = 1;
+    const int64_t c = ready.top().second;
+    ready.pop();
     order.push_back(c);
     for (int f = 0; f < 6; ++f)
     {
       if (!(behind[c] & (1u << f)))
         continue;
       const int64_t m = neighbour(c, f);
-      if (m < 0 || !active[m] || emitted[m] || waiting[m] == 0)
+      if (m < 0 || !active[m] || waiting[m] == 0)
         continue;
       if (--waiting[m] == 0)
         ready.push(Entry(key[m], m));
     }
   }
-  return forced;
+  if (static_cast<int64_t>(order.size()) == count)
+  {
+    cycle.assign(order.size(), NotInCycle);
+    return 0;
+  }
+
+  // A cycle: order the components instead (the common acyclic case above costs no more).
+  order.clear();
+  std::vector<int64_t> component;
+  const int64_t nc = FrontToBackComponents(n, behind, active, neighbour, component);
+  std::vector<int64_t> start(static_cast<size_t>(nc) + 1, 0), members(static_cast<size_t>(count));
+  std::vector<int> inDegree(static_cast<size_t>(nc), 0);
+  std::vector<float> componentKey(static_cast<size_t>(nc), std::numeric_limits<float>::infinity());
+  for (int64_t c = 0; c < n; ++c)
+  {
+    if (!active[c])
+      continue;
+    const int64_t k = component[c];
+    ++start[k + 1];
+    componentKey[k] = std::min(componentKey[k], key[c]);
+    for (int f = 0; f < 6; ++f)
+    {
+      if (!(behind[c] & (1u << f)))
+        continue;
+      const int64_t m = neighbour(c, f);
+      if (m >= 0 && active[m] && component[m] != k)
+        ++inDegree[component[m]];
+    }
+  }
+  for (int64_t k = 0; k < nc; ++k)
+    start[k + 1] += start[k];
+  {
+    std::vector<int64_t> fill(start.begin(), start.end() - 1);
+    for (int64_t c = 0; c < n; ++c)
+      if (active[c])
+        members[fill[component[c]]++] = c;
+  }
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> readyComponents;
+  for (int64_t k = 0; k < nc; ++k)
+    if (inDegree[k] == 0)
+      readyComponents.push(Entry(componentKey[k], k));
+  int64_t inCycles = 0;
+  cycle.reserve(static_cast<size_t>(count));
+  while (!readyComponents.empty())
+  {
+    const int64_t k = readyComponents.top().second;
+    readyComponents.pop();
+    const auto first = members.begin() + start[k], last = members.begin() + start[k + 1];
+    std::stable_sort(first, last, [&key](int64_t a, int64_t b) { return key[a] < key[b]; });
+    const int64_t size = start[k + 1] - start[k];
+    inCycles += size > 1 ? size : 0;
+    for (auto it = first; it != last; ++it)
+    {
+      order.push_back(*it);
+      cycle.push_back(size == 1 ? NotInCycle : (it + 1 == last ? EndOfCycle : InCycle));
+      for (int f = 0; f < 6; ++f)
+      {
+        if (!(behind[*it] & (1u << f)))
+          continue;
+        const int64_t m = neighbour(*it, f);
+        if (m >= 0 && active[m] && component[m] != k && --inDegree[component[m]] == 0)
+          readyComponents.push(Entry(componentKey[component[m]], component[m]));
+      }
+    }
+  }
+  return inCycles;
 }
 
 /// Face f of a structured cell: 0 -i, 1 +i, 2 -j, 3 +j, 4 -k, 5 +k.

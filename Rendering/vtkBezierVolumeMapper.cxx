@@ -140,6 +140,7 @@ public:
   std::vector<CompactRect> Box;
   std::vector<uint8_t> Active, Front, Behind;
   std::vector<int64_t> Order;
+  std::vector<uint8_t> Cycle; // bv::CycleMark of each position of Order
 
   vtkIdType NumberOfCells() const
   {
@@ -276,7 +277,7 @@ vtkIdType vtkBezierVolumeMapper::GetStateMemorySize()
   };
   return in.Nodes.GetMemorySize() + bytes(in.CellIds) + bytes(in.Degrees) + bytes(in.Neighbours) +
     bytes(in.PointScalars) + bytes(in.Key) + bytes(in.Box) + bytes(in.Active) + bytes(in.Front) +
-    bytes(in.Behind) + bytes(in.Order);
+    bytes(in.Behind) + bytes(in.Order) + bytes(in.Cycle);
 }
 
 //------------------------------------------------------------------------------
@@ -682,6 +683,7 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
         in.Order.erase(std::remove_if(in.Order.begin(), in.Order.end(),
                          [&](int64_t c) { return !in.Active[c]; }),
           in.Order.end());
+        in.Cycle.assign(in.Order.size(), bv::NotInCycle);
       }
       else
       {
@@ -704,7 +706,8 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
           const int cells[3] = { in.Cells[0], in.Cells[1], in.Cells[2] };
           this->NumberOfCellsInCycles = bv::TopologicalOrder(
             ncells, in.Key, in.Front, in.Behind, in.Active,
-            [&](int64_t c, int f) { return bv::StructuredNeighbour(cells, c, f); }, in.Order);
+            [&](int64_t c, int f) { return bv::StructuredNeighbour(cells, c, f); }, in.Order,
+            in.Cycle);
         }
         else
         {
@@ -753,7 +756,7 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
           this->NumberOfCellsInCycles = bv::TopologicalOrder(
             ncells, in.Key, in.Front, in.Behind, in.Active,
             [&](int64_t c, int f) { return static_cast<int64_t>(in.Neighbours[6 * c + f]); },
-            in.Order);
+            in.Order, in.Cycle);
         }
       }
       this->SortTime = Milliseconds(t1);
@@ -820,21 +823,27 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
             for (vtkIdType b = b0; b < b1; ++b)
             {
               const bv::PixelRect band{ 0, cuts[b], frame.Width, cuts[b + 1] };
+              bv::CellRenderer& renderer = renderers[b];
               for (size_t o = begin; o < end; ++o)
               {
                 const int64_t c = in.Order[o];
-                if (in.Box[c].Rect().Intersect(band).Empty())
-                  continue;
-                if (!in.ControlPoints(c, trilinear, beta, limit, ctrl, scratches[b]))
-                  continue;
-                // A cell is counted (rendered or culled) by the first band it reaches only.
-                const long long cells = stats[b].Cells, culled = stats[b].Culled;
-                renderers[b].RenderCell(ctrl, table, settings, frame, band, stats[b]);
-                if (in.Box[c].Y0 < band.Y0)
+                // The cells of a visibility cycle: their segments sorted per pixel at its end.
+                if (in.Cycle[o] != bv::NotInCycle && !renderer.IsDeferred())
+                  renderer.BeginDeferred();
+                if (!in.Box[c].Rect().Intersect(band).Empty() &&
+                  in.ControlPoints(c, trilinear, beta, limit, ctrl, scratches[b]))
                 {
-                  stats[b].Cells = cells;
-                  stats[b].Culled = culled;
+                  // A cell is counted (rendered or culled) by the first band it reaches only.
+                  const long long cells = stats[b].Cells, culled = stats[b].Culled;
+                  renderer.RenderCell(ctrl, table, settings, frame, band, stats[b]);
+                  if (in.Box[c].Y0 < band.Y0)
+                  {
+                    stats[b].Cells = cells;
+                    stats[b].Culled = culled;
+                  }
                 }
+                if (in.Cycle[o] == bv::EndOfCycle)
+                  renderer.FlushDeferred(frame);
               }
             }
           });
@@ -1010,6 +1019,7 @@ bool vtkBezierVolumeMapper::GuardedRenderFrame(
     // The input cache and the per-frame state may be partial: drop both, draw nothing.
     this->Internals->Valid = false;
     this->Internals->Order.clear();
+    this->Internals->Cycle.clear();
     std::fill(
       this->Internals->Frame.Color.begin(), this->Internals->Frame.Color.end(), bv::Pixel{});
     vtkErrorMacro("Out of memory while rendering " << this->Internals->NumberOfCells() << " cells ("

@@ -2,10 +2,12 @@
 // Visibility order on exact properties: MinZ is sorted by its key; the topological order of a
 // warped (convex) structured grid is a permutation of the active cells that puts every cell
 // after each face neighbour in front of it, with no cycle, for perspective and parallel views
-// from many directions; blanked cells are left out.
+// from many directions; blanked cells are left out. Visibility cycles: grouped as strongly
+// connected components, ordered after everything in front of them, marked.
 #include "bvTestUtilities.h"
 #include "bvVisibility.h"
 
+#include <array>
 #include <vector>
 
 namespace
@@ -36,9 +38,11 @@ void Check(const bv::ViewPoint& view, bool blank)
       float(view.Parallel ? -glm::dot(centre, view.TowardViewer) : glm::length(centre - view.Eye));
   }
   std::vector<int64_t> order;
+  std::vector<uint8_t> cycle;
   auto nb = [&](int64_t c, int f) { return bv::StructuredNeighbour(cells, c, f); };
-  const int64_t forced = bv::TopologicalOrder(n, key, front, behind, active, nb, order);
-  BV_CHECK(forced == 0, "%lld cells forced out of cycles in a convex grid", (long long)forced);
+  const int64_t inCycles = bv::TopologicalOrder(n, key, front, behind, active, nb, order, cycle);
+  BV_CHECK(inCycles == 0 && cycle == std::vector<uint8_t>(order.size(), bv::NotInCycle),
+    "%lld cells in cycles in a convex grid", (long long)inCycles);
   std::vector<int64_t> position(n, -1);
   for (size_t p = 0; p < order.size(); ++p)
   {
@@ -77,29 +81,74 @@ void Check(const bv::ViewPoint& view, bool blank)
 }
 } // namespace
 
-// A visibility cycle 0 -> 1 -> 2 -> 0 (each cell's "next" neighbour is in front of it) and a
-// lone cell 3: the cycle is detected (one cell forced, the nearest), then resolved in order.
+// Cells on faces given as a table: nb[c][f], with "m in front of c" as front bit f of c and
+// behind bit f' of m.
+struct Graph
+{
+  std::vector<std::array<int64_t, 6>> Nb;
+  std::vector<uint8_t> Front, Behind;
+  explicit Graph(int64_t n)
+    : Nb(size_t(n))
+    , Front(size_t(n), 0)
+    , Behind(size_t(n), 0)
+  {
+    for (auto& f : this->Nb)
+      f.fill(-1);
+  }
+  // m is in front of c, across a new face.
+  void InFront(int64_t m, int64_t c)
+  {
+    int fc = 0, fm = 0;
+    while (this->Nb[c][fc] >= 0)
+      ++fc;
+    while (this->Nb[m][fm] >= 0)
+      ++fm;
+    this->Nb[c][fc] = m;
+    this->Nb[m][fm] = c;
+    this->Front[c] |= uint8_t(1u << fc);
+    this->Behind[m] |= uint8_t(1u << fm);
+  }
+};
+
+// A visibility cycle 0 -> 1 -> 2 -> 0 (each cell's next in front of it), cell 4 in front of
+// cell 0, cell 5 behind cell 2, a lone cell 3 and a second cycle 6 <-> 7 behind 5: the cycles
+// are counted (5 cells), grouped and marked, and the order respects every face outside them.
 void CheckCycle()
 {
-  const int64_t n = 4;
-  std::vector<float> key = { 1.f, 2.f, 3.f, 4.f };
-  std::vector<uint8_t> front(n, 0), behind(n, 0), active(n, 1);
-  for (int c = 0; c < 3; ++c)
-  {
-    front[c] = 1u << 0;  // face 0: the next cell, in front
-    behind[c] = 1u << 1; // face 1: the previous cell, behind
-  }
-  auto nb = [](int64_t c, int f) -> int64_t
-  {
-    if (c == 3)
-      return -1;
-    return f == 0 ? (c + 1) % 3 : (f == 1 ? (c + 2) % 3 : -1);
-  };
+  const int64_t n = 8;
+  Graph g(n);
+  g.InFront(1, 0);
+  g.InFront(2, 1);
+  g.InFront(0, 2);
+  g.InFront(4, 0);
+  g.InFront(2, 5);
+  g.InFront(5, 6);
+  g.InFront(6, 7);
+  g.InFront(7, 6);
+  const std::vector<float> key = { 1.f, 2.f, 3.f, 4.f, 5.f, 0.5f, 6.f, 0.1f };
+  std::vector<uint8_t> active(n, 1);
+  auto nb = [&](int64_t c, int f) { return g.Nb[size_t(c)][size_t(f)]; };
   std::vector<int64_t> order;
-  const int64_t forced = bv::TopologicalOrder(n, key, front, behind, active, nb, order);
-  BV_CHECK(forced == 1, "%lld cells forced out of the cycle, expected 1", (long long)forced);
-  const std::vector<int64_t> expect = { 3, 0, 2, 1 };
-  BV_CHECK(order == expect, "cycle order of %zu cells is not 3, 0, 2, 1", order.size());
+  std::vector<uint8_t> cycle;
+  int64_t inCycles = bv::TopologicalOrder(n, key, g.Front, g.Behind, active, nb, order, cycle);
+  BV_CHECK(inCycles == 5, "%lld cells in cycles, expected 5", (long long)inCycles);
+  // Ready components by their smallest key: {3} (key 4) and {4} (5) first, then the chain
+  // {4} -> {0,1,2} -> {5} -> {6,7}; a cycle's cells by key.
+  const std::vector<int64_t> expect = { 3, 4, 0, 1, 2, 5, 7, 6 };
+  const std::vector<uint8_t> marks = { 0, 0, 1, 1, 2, 0, 1, 2 };
+  BV_CHECK(order == expect, "cycle order of %zu cells is not 3 4 0 1 2 5 7 6", order.size());
+  BV_CHECK(cycle == marks, "cycle marks of %zu cells are wrong", cycle.size());
+
+  // Leaving out cell 1 breaks the first cycle: only 6 <-> 7 remains.
+  active[1] = 0;
+  inCycles = bv::TopologicalOrder(n, key, g.Front, g.Behind, active, nb, order, cycle);
+  BV_CHECK(inCycles == 2 && order.size() == 7, "%lld cells in cycles of %zu, expected 2 of 7",
+    (long long)inCycles, order.size());
+  std::vector<int64_t> component;
+  const int64_t nc = bv::FrontToBackComponents(n, g.Behind, active, nb, component);
+  BV_CHECK(
+    nc == 6 && component[1] == -1 && component[6] == component[7] && component[0] != component[2],
+    "%lld components, expected 6 with 6 and 7 together", (long long)nc);
 }
 
 int main()

@@ -10,7 +10,9 @@
 // - a camera inside the volume (cells cut by the near plane) and parallel projection, both
 //   against the reference renderer; extreme zoom (one cell far larger than the screen; the
 //   work per cell is bounded by MaximumStepsPerAxis); 1x1, resized windows and two renderers
-//   with their own viewports in one window.
+//   with their own viewports in one window;
+// - a visibility cycle (a closed ring of twisted hexahedra), counted and resolved: its image
+//   against the reference renderer.
 #include "vtkBezierVolumeMapper.h"
 #include "vtkBezierVolumeSource.h"
 #include "vtkCamera.h"
@@ -399,6 +401,71 @@ void TestCameras()
   BVM_CHECK(m->Errors.empty(), "camera errors: '%s'", m->Errors.c_str());
 }
 
+// A closed ring of 8 linear hexahedra around the z axis whose faces between neighbours are
+// twisted by half a cell from bottom to top: seen from above, each cell is partly in front of
+// the next all the way round, a visibility cycle of all 8 (no order of the cells is right at
+// every pixel). The cycle is counted and resolved (segments sorted per pixel), so the image
+// matches the reference renderer; MinZ, which has no such resolution, does not.
+void TestVisibilityCycle()
+{
+  const int n = 8;
+  const double twist = 0.5 * 2.0 * M_PI / n, r[2] = { 0.4, 1.0 }, h = 0.6;
+  auto ring = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  vtkNew<vtkPoints> points;
+  vtkNew<vtkDoubleArray> s;
+  s->SetName("Scalars");
+  for (int a = 0; a < n; ++a)
+    for (int iz = 0; iz < 2; ++iz)
+      for (int ir = 0; ir < 2; ++ir)
+      {
+        const double th = 2.0 * M_PI * a / n + twist * iz;
+        points->InsertNextPoint(r[ir] * std::cos(th), r[ir] * std::sin(th), h * iz);
+        s->InsertNextValue(0.5 + 0.5 * std::cos(2.0 * th) * (0.6 + 0.4 * ir));
+      }
+  ring->SetPoints(points);
+  ring->GetPointData()->SetScalars(s);
+  auto id = [n](int a, int iz, int ir) { return vtkIdType(4 * (a % n) + 2 * iz + ir); };
+  for (int a = 0; a < n; ++a)
+  {
+    // VTK's hexahedron: bottom quad (0-3) then top quad (4-7), same winding.
+    const vtkIdType hex[8] = { id(a, 0, 0), id(a, 0, 1), id(a + 1, 0, 1), id(a + 1, 0, 0),
+      id(a, 1, 0), id(a, 1, 1), id(a + 1, 1, 1), id(a + 1, 1, 0) };
+    ring->InsertNextCell(VTK_HEXAHEDRON, 8, hex);
+  }
+  vtkNew<Messages> m;
+  for (bool parallel : { false, true })
+  {
+    vtkNew<vtkCamera> cam;
+    cam->SetPosition(0.4, -0.3, 3.0);
+    cam->SetFocalPoint(0.0, 0.0, 0.3);
+    cam->SetViewUp(0, 1, 0);
+    cam->SetViewAngle(45.0);
+    cam->SetParallelProjection(parallel);
+    cam->SetParallelScale(1.1);
+    cam->SetClippingRange(0.1, 10.0);
+    auto property = HueRampProperty(0.0, 1.0, 0.9, 0.15);
+    vtkNew<vtkFloatArray> fd, minz, ref;
+    auto mapper = Mapper(ring, m);
+    bool ok = false;
+    Render(mapper, cam, 96, ok, fd, property);
+    const vtkIdType inCycles = mapper->GetNumberOfCellsInCycles();
+    mapper->SetSortModeToMinZ();
+    Render(mapper, cam, 96, ok, minz, property);
+    mapper->SetRenderMethodToReference();
+    Render(mapper, cam, 96, ok, ref, property);
+    const double psnr = RgbPsnr(fd, ref), psnrMinZ = RgbPsnr(minz, ref);
+    std::printf("twisted ring (%s): %lld cells in cycles; PSNR %.1f dB against the reference "
+                "(MinZ order: %.1f dB)\n",
+      parallel ? "parallel" : "perspective", static_cast<long long>(inCycles), psnr, psnrMinZ);
+    BVM_CHECK(inCycles == n, "twisted ring: %lld cells in cycles, expected %d",
+      static_cast<long long>(inCycles), n);
+    BVM_CHECK(psnr >= 40.0, "twisted ring: PSNR %.1f dB against the reference", psnr);
+    BVM_CHECK(psnrMinZ < psnr - 6.0, "twisted ring: MinZ order %.1f dB, cycle resolution %.1f dB",
+      psnrMinZ, psnr);
+  }
+  BVM_CHECK(m->Errors.empty(), "cycle errors: '%s'", m->Errors.c_str());
+}
+
 void TestWindows()
 {
   vtkNew<vtkBezierVolumeSource> source;
@@ -450,6 +517,7 @@ int TestBezierVolumeMapperRobustness(int, char*[])
   TestThinAndEmpty();
   TestBadArrays();
   TestCameras();
+  TestVisibilityCycle();
 #ifndef BEZIERVOLUME_SANITIZE
   TestWindows();
 #else
