@@ -33,8 +33,9 @@
  *
  * Cells are visited front to back (SortMode): SORT_TOPOLOGICAL (default) orders neighbours
  * through shared faces for the current eye point (structured adjacency, or face adjacency of
- * the unstructured cells' corner points), counts cells forced out of visibility cycles and
- * orders those by depth; SORT_MIN_Z is the paper's sort by smallest depth.
+ * the unstructured cells' corner points); the cells of a visibility cycle are counted and
+ * rendered together, their ray segments composited sorted by depth per pixel (exact);
+ * SORT_MIN_Z is the paper's sort by smallest depth.
  *
  * The volume is depth-tested against the opaque geometry already rendered (the z-buffer is
  * read, samples behind it dropped), composited front to back in premultiplied float RGBA with
@@ -255,7 +256,7 @@ public:
    * Render statistics of the last render: cells rendered, cells culled (off screen, hidden or
    * behind saturated pixels), cells skipped (invalid, blanked, NaN, unsupported type),
    * forward-difference samples evaluated, segments composited, redundant sheet hits skipped,
-   * cells forced out of visibility cycles, and milliseconds per phase (setup: input and
+   * cells in visibility cycles, and milliseconds per phase (setup: input and
    * tables; sort; composite; display).
    */
   vtkGetMacro(NumberOfCellsRendered, vtkIdType);

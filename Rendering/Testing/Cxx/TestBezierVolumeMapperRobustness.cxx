@@ -391,12 +391,19 @@ void TestCameras()
     mapper->SetMaximumStepsPerAxis(64);
     mapper->SetNumberOfThreads(1);
     bool ok = false;
-    Render(mapper, cam.C, 32, ok);
+    vtkNew<vtkFloatArray> fd, ref;
+    Render(mapper, cam.C, 32, ok, fd);
     // At most MaximumStepsPerAxis^3 samples per cell and screen band (up to 4 per thread).
     const double bound = double(mapper->GetNumberOfCellsRendered()) * 65.0 * 65.0 * 64.0 * 4.0;
     BVM_CHECK(ok && mapper->GetNumberOfSamples() <= bound, "zoom: %lld samples for %lld cells",
       static_cast<long long>(mapper->GetNumberOfSamples()),
       static_cast<long long>(mapper->GetNumberOfCellsRendered()));
+    mapper->SetRenderMethodToReference();
+    Render(mapper, cam.C, 32, ok, ref);
+    // Still accurate there: a cell's step counts are capped, not its geometry clipped.
+    const double psnr = RgbPsnr(fd, ref);
+    std::printf("zoom camera: PSNR %.1f dB against the reference\n", psnr);
+    BVM_CHECK(psnr >= 40.0, "zoom: PSNR %.1f dB", psnr);
   }
   BVM_CHECK(m->Errors.empty(), "camera errors: '%s'", m->Errors.c_str());
 }
