@@ -824,6 +824,8 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
             {
               const bv::PixelRect band{ 0, cuts[b], frame.Width, cuts[b + 1] };
               bv::CellRenderer& renderer = renderers[b];
+              // Counted on this thread's stack: adjacent bands' counters share cache lines.
+              bv::RenderStatistics st = stats[b];
               for (size_t o = begin; o < end; ++o)
               {
                 const int64_t c = in.Order[o];
@@ -834,17 +836,18 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
                   in.ControlPoints(c, trilinear, beta, limit, ctrl, scratches[b]))
                 {
                   // A cell is counted (rendered or culled) by the first band it reaches only.
-                  const long long cells = stats[b].Cells, culled = stats[b].Culled;
-                  renderer.RenderCell(ctrl, table, settings, frame, band, stats[b]);
+                  const long long cells = st.Cells, culled = st.Culled;
+                  renderer.RenderCell(ctrl, table, settings, frame, band, st);
                   if (in.Box[c].Y0 < band.Y0)
                   {
-                    stats[b].Cells = cells;
-                    stats[b].Culled = culled;
+                    st.Cells = cells;
+                    st.Culled = culled;
                   }
                 }
                 if (in.Cycle[o] == bv::EndOfCycle)
                   renderer.FlushDeferred(frame);
               }
+              stats[b] = st;
             }
           });
         this->UpdateProgress(0.2 + 0.8 * static_cast<double>(chunk + 1) / chunks);
