@@ -124,7 +124,7 @@ def main():
     parser.add_argument("--data-dir", default=os.path.join(ROOT, "..", "shared", "data"))
     parser.add_argument("--reuse-references", action="store_true",
                         help="keep the reference images and timings already in --out-dir "
-                             "(re-measure the other images only)")
+                             "(re-measure the other images only) and the scenes not named")
     parser.add_argument("--worker", help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.worker:
@@ -136,6 +136,8 @@ def main():
     if args.reuse_references and os.path.exists(os.path.join(args.out_dir, "results.json")):
         with open(os.path.join(args.out_dir, "results.json")) as f:
             previous = json.load(f)["results"]
+        # Scenes not re-run this time stay as they were.
+        results = {s: r for s, r in previous.items() if s not in args.scenes}
     for scene in args.scenes:
         scene_dir = os.path.join(args.out_dir, scene)
         os.makedirs(scene_dir, exist_ok=True)
@@ -158,6 +160,8 @@ def main():
                                        os.path.join(scene_dir, name + "-error.png")))
             results.setdefault(scene, {})[name] = res
             print(scene, name, json.dumps(res), flush=True)
+    order = [s for s in previous if s in results] + [s for s in results if s not in previous]
+    results = {s: results[s] for s in order}
     meta = {"date": time.strftime("%Y-%m-%d"), "machine": platform.node(),
             "cpu_count": os.cpu_count(), "size": args.size}
     os.makedirs(args.out_dir, exist_ok=True)
