@@ -2,7 +2,7 @@
 // The forward differences against the reference renderer (RenderMethod REFERENCE), window-free:
 // 1. at 256^2 on the synthetic cases (the three-quarter torus in 12 cells and a warped 6^3-cell
 //    grid with its smooth field), PSNR >= 40 dB at Step Scale 1, Tricubic and Trilinear,
-//    Physical opacity (RGB over black, as a window shows it);
+//    Physical and PerLayer opacity (RGB over black, as a window shows it);
 // 2. the reference renders a structured grid and the filter's Bezier cells of it alike;
 // 3. the reference refuses the None opacity mode with an error; it reports progress and stops
 //    when a progress observer aborts.
@@ -73,27 +73,34 @@ void TestPsnr()
     Scene scene;
     SetupScene(scene, torus);
     for (int interpolation : { vtkBezierVolumeMapper::TRICUBIC, vtkBezierVolumeMapper::TRILINEAR })
-    {
-      vtkNew<vtkBezierVolumeMapper> fd, ref;
-      for (vtkBezierVolumeMapper* m : { fd.Get(), ref.Get() })
+      for (int opacity : { vtkBezierVolumeMapper::PHYSICAL, vtkBezierVolumeMapper::PER_LAYER })
       {
-        m->SetInputConnection(scene.Source->GetOutputPort());
-        m->SetInterpolationMode(interpolation);
+        if (opacity == vtkBezierVolumeMapper::PER_LAYER &&
+          interpolation == vtkBezierVolumeMapper::TRILINEAR && !torus)
+          continue; // the warped grid's PerLayer case once, Tricubic (the reference is slow)
+        vtkNew<vtkBezierVolumeMapper> fd, ref;
+        for (vtkBezierVolumeMapper* m : { fd.Get(), ref.Get() })
+        {
+          m->SetInputConnection(scene.Source->GetOutputPort());
+          m->SetInterpolationMode(interpolation);
+          m->SetOpacityMode(opacity);
+        }
+        ref->SetRenderMethodToReference();
+        vtkNew<vtkFloatArray> a, b;
+        BVM_CHECK(Render(fd, scene, size, a), "forward differences failed");
+        BVM_CHECK(Render(ref, scene, size, b), "reference failed");
+        BVM_CHECK(ref->GetNumberOfCellsRendered() > 0 && ref->GetNumberOfSamples() > 0 &&
+            ref->GetNumberOfSegmentsComposited() > 0,
+          "reference statistics empty");
+        double maxError = 0.0;
+        const double psnr = RgbPsnr(a, b, &maxError);
+        const char* name = torus ? "torus" : "warped";
+        const char* mode = opacity == vtkBezierVolumeMapper::PHYSICAL ? "physical" : "perlayer";
+        std::printf("%s %s %s: PSNR %.1f dB, max error %.1f levels\n", name,
+          interpolation == vtkBezierVolumeMapper::TRICUBIC ? "tricubic" : "trilinear", mode, psnr,
+          255.0 * maxError);
+        BVM_CHECK(psnr >= 40.0, "%s %s: PSNR %.1f dB < 40", name, mode, psnr);
       }
-      ref->SetRenderMethodToReference();
-      vtkNew<vtkFloatArray> a, b;
-      BVM_CHECK(Render(fd, scene, size, a), "forward differences failed");
-      BVM_CHECK(Render(ref, scene, size, b), "reference failed");
-      BVM_CHECK(ref->GetNumberOfCellsRendered() > 0 && ref->GetNumberOfSamples() > 0 &&
-          ref->GetNumberOfSegmentsComposited() > 0,
-        "reference statistics empty");
-      double maxError = 0.0;
-      const double psnr = RgbPsnr(a, b, &maxError);
-      std::printf("%s %s: PSNR %.1f dB, max error %.1f levels\n", torus ? "torus" : "warped",
-        interpolation == vtkBezierVolumeMapper::TRICUBIC ? "tricubic" : "trilinear", psnr,
-        255.0 * maxError);
-      BVM_CHECK(psnr >= 40.0, "%s: PSNR %.1f dB < 40", torus ? "torus" : "warped", psnr);
-    }
   }
 }
 
