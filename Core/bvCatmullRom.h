@@ -106,13 +106,13 @@ inline double LimitTangent(double d, const double* chords, int nChords)
 inline void SegmentBezier(
   const double v[4], bool hasLeft, bool hasRight, double beta, bool limit, double out[4])
 {
-  const auto w = SegmentWeights(beta, hasLeft, hasRight);
-  double d0 = 0.0, d1 = 0.0;
-  for (int k = 0; k < 4; ++k)
-  {
-    d0 += 3.0 * (w[1][k] - w[0][k]) * v[k];
-    d1 += 3.0 * (w[3][k] - w[2][k]) * v[k];
-  }
+  // The tangents of SegmentWeights, written out (it is called for every row of every cell).
+  double d0 = hasLeft ? 0.5 * beta * (v[2] - v[0])
+    : hasRight        ? beta * (-1.5 * v[1] + 2.0 * v[2] - 0.5 * v[3])
+                      : beta * (v[2] - v[1]);
+  double d1 = hasRight ? 0.5 * beta * (v[3] - v[1])
+    : hasLeft          ? beta * (0.5 * v[0] - 2.0 * v[1] + 1.5 * v[2])
+                       : beta * (v[2] - v[1]);
   if (limit)
   {
     const double chordL = v[1] - v[0], chordM = v[2] - v[1], chordR = v[3] - v[2];

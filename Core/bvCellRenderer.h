@@ -209,9 +209,11 @@ struct Frame
 class CellRenderer
 {
 public:
-  /// Channels of a control point: clip x, y, w, view depth, data, and the parametric w of the
-  /// sheet axis (the forward differences run on the first five).
-  static constexpr int NC = 6;
+  /// Channels of a control point: clip x, y, w, view depth, data, the parametric w of the
+  /// sheet axis (the forward differences run on the first five, face meshes on the first NF),
+  /// and its screen x, y in pixels (for step counts; set when the cell is in front of the near
+  /// plane).
+  static constexpr int NC = 8, NF = 6;
 
   /**
    * Renders one cell whose 64 control points of 4 channels (x, y, z, data; world coordinates)
@@ -552,6 +554,8 @@ private:
       o[3] = -v.z;
       o[4] = p[3];
       o[5] = 0.0; // set after orientation
+      o[6] = c.w > 0.0 ? frame.ScreenX(c.x, c.w) : 0.0;
+      o[7] = c.w > 0.0 ? frame.ScreenY(c.y, c.w) : 0.0;
       minDepth = std::min(minDepth, -v.z);
       if (!(c.w > 0.0) || -v.z < frame.NearDepth)
         allInFront = false;
@@ -562,8 +566,8 @@ private:
       double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
       for (int i = 0; i < 64; ++i)
       {
-        const double sx = frame.ScreenX(cp[NC * i], cp[NC * i + 2]);
-        const double sy = frame.ScreenY(cp[NC * i + 1], cp[NC * i + 2]);
+        const double sx = cp[NC * i + 6];
+        const double sy = cp[NC * i + 7];
         x0 = std::min(x0, sx);
         x1 = std::max(x1, sx);
         y0 = std::min(y0, sy);
@@ -609,8 +613,9 @@ private:
   /// Screen distance in pixels between two control points (clip x, y, w in channels 0-2).
   static double ScreenDistance(const Frame& frame, const double* a, const double* b)
   {
-    return std::hypot(frame.ScreenX(b[0], b[2]) - frame.ScreenX(a[0], a[2]),
-      frame.ScreenY(b[1], b[2]) - frame.ScreenY(a[1], a[2]));
+    (void)frame;
+    const double dx = b[6] - a[6], dy = b[7] - a[7];
+    return std::sqrt(dx * dx + dy * dy); // not std::hypot: a libm call, 7% of a small cell
   }
 
   /// Steps for n (a projected length times the step scale): at least 1, at most maxSteps, and
@@ -654,34 +659,38 @@ private:
       }
       return false;
     };
-    // The 8 symmetries: optional transpose, then flips of a and b.
-    int best[16];
-    bool have = false;
-    for (int sym = 0; sym < 8; ++sym)
+    // The 8 symmetries: optional transpose, then flips of a and b. The choice looks at three
+    // corners only (cand[0], cand[3], cand[12]), so those are mapped first and the whole net
+    // once, for the symmetry chosen.
+    auto mapped = [&net](int sym, int a, int b)
     {
-      int cand[16];
-      for (int b = 0; b < 4; ++b)
-        for (int a = 0; a < 4; ++a)
-        {
-          int sa = (sym & 1) ? 3 - a : a, sb = (sym & 2) ? 3 - b : b;
-          if (sym & 4)
-            std::swap(sa, sb);
-          cand[a + 4 * b] = net[sa + 4 * sb];
-        }
-      bool better = !have;
-      if (have)
-      {
-        if (less(cand[0], best[0]))
-          better = true;
-        else if (!less(best[0], cand[0]))
-          better = less(cand[3], cand[12]) && !less(best[3], best[12]);
-      }
+      int sa = (sym & 1) ? 3 - a : a, sb = (sym & 2) ? 3 - b : b;
+      if (sym & 4)
+        std::swap(sa, sb);
+      return net[sa + 4 * sb];
+    };
+    int bestSym = 0;
+    int b0 = mapped(0, 0, 0), b3 = mapped(0, 3, 0), b12 = mapped(0, 0, 3);
+    for (int sym = 1; sym < 8; ++sym)
+    {
+      const int c0 = mapped(sym, 0, 0), c3 = mapped(sym, 3, 0), c12 = mapped(sym, 0, 3);
+      bool better = false;
+      if (less(c0, b0))
+        better = true;
+      else if (!less(b0, c0))
+        better = less(c3, c12) && !less(b3, b12);
       if (better)
       {
-        std::copy(cand, cand + 16, best);
-        have = true;
+        bestSym = sym;
+        b0 = c0;
+        b3 = c3;
+        b12 = c12;
       }
     }
+    int best[16];
+    for (int b = 0; b < 4; ++b)
+      for (int a = 0; a < 4; ++a)
+        best[a + 4 * b] = mapped(bestSym, a, b);
     // Step counts from the face's own control polygons.
     double len[2] = { 0, 0 };
     if (allInFront)
@@ -705,23 +714,23 @@ private:
     this->Mesh.resize(static_cast<size_t>(fn[0] + 1) * (fn[1] + 1));
     // Factorised by direction: the four curves of the row q first, then a point on them (the
     // same arithmetic in both cells of a shared face, whose canonical net is the same).
-    double cnet[16][NC];
+    double cnet[16][NF];
     for (int i = 0; i < 16; ++i)
-      for (int ch = 0; ch < NC; ++ch)
+      for (int ch = 0; ch < NF; ++ch)
         cnet[i][ch] = oc[NC * best[i] + ch];
     for (int q = 0; q <= fn[1]; ++q)
     {
-      double row[4][NC];
+      double row[4][NF];
       const double* wb = &this->Bases[1][4 * static_cast<size_t>(q)];
       for (int a = 0; a < 4; ++a)
-        for (int ch = 0; ch < NC; ++ch)
+        for (int ch = 0; ch < NF; ++ch)
           row[a][ch] = wb[0] * cnet[a][ch] + wb[1] * cnet[a + 4][ch] + wb[2] * cnet[a + 8][ch] +
             wb[3] * cnet[a + 12][ch];
       for (int p = 0; p <= fn[0]; ++p)
       {
         const double* wa = &this->Bases[0][4 * static_cast<size_t>(p)];
-        double val[NC];
-        for (int ch = 0; ch < NC; ++ch)
+        double val[NF];
+        for (int ch = 0; ch < NF; ++ch)
           val[ch] =
             wa[0] * row[0][ch] + wa[1] * row[1][ch] + wa[2] * row[2][ch] + wa[3] * row[3][ch];
         this->Project(frame, val, static_cast<float>(val[5]),

@@ -68,41 +68,27 @@ public:
     this->NW = nw;
     const Matrix4 bu = StepMatrix(nu), bv = StepMatrix(nv), bw = StepMatrix(nw);
     const size_t n = 64 * static_cast<size_t>(nc);
-    std::vector<double> t1(n), t2(n);
-    this->D.assign(n, 0.0);
-    // Apply B along u, then v, then w: D[p][q][r] = sum Bu[p][a] Bv[q][b] Bw[r][c] G[a][b][c].
+    // Scratch of the two first passes kept, not allocated per cell (two allocations per cell
+    // showed in the profile of grids of small cells).
+    this->T1.resize(n);
+    this->T2.resize(n);
+    this->D.resize(n);
+    double* t1 = this->T1.data();
+    double* t2 = this->T2.data();
+    // Apply B along u, then v, then w: D[p][q][r] = sum Bu[p][a] Bv[q][b] Bw[r][c] G[a][b][c],
+    // line by line (the same sums in the same order as the plain loops).
     for (int c = 0; c < 4; ++c)
       for (int b = 0; b < 4; ++b)
-        for (int p = 0; p < 4; ++p)
-          for (int ch = 0; ch < nc; ++ch)
-          {
-            double s = 0.0;
-            for (int a = 0; a < 4; ++a)
-              s += bu[p][a] * ctrl[(a + 4 * b + 16 * c) * nc + ch];
-            t1[(p + 4 * b + 16 * c) * nc + ch] = s;
-          }
+        ApplyAlongLine(bu, ctrl + (4 * b + 16 * c) * nc, t1 + (4 * b + 16 * c) * nc, nc, nc);
     for (int c = 0; c < 4; ++c)
-      for (int q = 0; q < 4; ++q)
-        for (int p = 0; p < 4; ++p)
-          for (int ch = 0; ch < nc; ++ch)
-          {
-            double s = 0.0;
-            for (int b = 0; b < 4; ++b)
-              s += bv[q][b] * t1[(p + 4 * b + 16 * c) * nc + ch];
-            t2[(p + 4 * q + 16 * c) * nc + ch] = s;
-          }
-    for (int r = 0; r < 4; ++r)
-      for (int q = 0; q < 4; ++q)
-        for (int p = 0; p < 4; ++p)
-          for (int ch = 0; ch < nc; ++ch)
-          {
-            double s = 0.0;
-            for (int c = 0; c < 4; ++c)
-              s += bw[r][c] * t2[(p + 4 * q + 16 * c) * nc + ch];
-            this->D[(p + 4 * q + 16 * r) * nc + ch] = s;
-          }
-    this->Sheet.assign(16 * static_cast<size_t>(nc), 0.0);
-    this->Row.assign(4 * static_cast<size_t>(nc), 0.0);
+      for (int p = 0; p < 4; ++p)
+        ApplyAlongLine(bv, t1 + (p + 16 * c) * nc, t2 + (p + 16 * c) * nc, 4 * nc, nc);
+    double* d = this->D.data();
+    for (int q = 0; q < 4; ++q)
+      for (int p = 0; p < 4; ++p)
+        ApplyAlongLine(bw, t2 + (p + 4 * q) * nc, d + (p + 4 * q) * nc, 16 * nc, nc);
+    this->Sheet.resize(16 * static_cast<size_t>(nc));
+    this->Row.resize(4 * static_cast<size_t>(nc));
   }
 
   int GetNumberOfChannels() const { return this->NC; }
@@ -155,8 +141,21 @@ public:
   }
 
 private:
+  /// dst[p * stride + ch] = sum_a m[p][a] src[a * stride + ch], for ch < nc.
+  static void ApplyAlongLine(const Matrix4& m, const double* src, double* dst, int stride, int nc)
+  {
+    for (int p = 0; p < 4; ++p)
+    {
+      const double m0 = m[p][0], m1 = m[p][1], m2 = m[p][2], m3 = m[p][3];
+      double* o = dst + p * stride;
+      for (int ch = 0; ch < nc; ++ch)
+        o[ch] = m0 * src[ch] + m1 * src[stride + ch] + m2 * src[2 * stride + ch] +
+          m3 * src[3 * stride + ch];
+    }
+  }
+
   int NC = 0, NU = 1, NV = 1, NW = 1;
-  std::vector<double> D, Sheet, Row;
+  std::vector<double> D, Sheet, Row, T1, T2;
 };
 
 /**
