@@ -138,8 +138,10 @@ struct RenderStatistics
   long long Composited = 0; ///< segments composited
   long long Redundant = 0;  ///< sheet hits of a pixel already hit by that sheet
   long long Hidden = 0;     ///< segments behind opaque geometry or into saturated pixels
+  long long Overflows = 0;  ///< deferred fragments composited early (MaxFragments reached)
   void Add(const RenderStatistics& o)
   {
+    this->Overflows += o.Overflows;
     this->Cells += o.Cells;
     this->Culled += o.Culled;
     this->Invalid += o.Invalid;
@@ -456,23 +458,15 @@ public:
   bool IsDeferred() const { return this->Deferred; }
   void FlushDeferred(Frame& frame)
   {
-    std::stable_sort(this->Fragments.begin(), this->Fragments.end(),
-      [](const Fragment& a, const Fragment& b)
-      { return a.Pixel < b.Pixel || (a.Pixel == b.Pixel && a.D < b.D); });
-    for (const Fragment& f : this->Fragments)
-    {
-      Pixel& out = frame.Color[f.Pixel];
-      if (out.Saturated())
-        continue;
-      if (!(frame.FrontDepth[f.Pixel] < std::numeric_limits<float>::infinity()))
-        frame.FrontDepth[f.Pixel] = f.D;
-      CompositeUnder(out, f.R, f.G, f.B, f.A);
-    }
+    this->CompositeFragments(frame);
     this->Deferred = false;
-    this->Fragments.clear();
     if (this->Fragments.capacity() > (size_t(1) << 20))
       this->Fragments.shrink_to_fit();
   }
+  /// Fragments kept at most (32 bytes each; default 4 M, 128 MB): beyond, those kept are
+  /// composited at once and counted (RenderStatistics::Overflows), so a cycle larger than that
+  /// is only ordered exactly within each batch, and memory stays bounded.
+  size_t MaxFragments = size_t(1) << 22;
 
   /// Sum over the 16 control-point rows along each parametric axis of (last - first): the
   /// cell's mean edge directions (times 16).
@@ -790,6 +784,11 @@ private:
     if (this->Deferred)
     {
       this->Fragments.push_back(Fragment{ pix, a.D, c[0], c[1], c[2], static_cast<float>(alpha) });
+      if (this->Fragments.size() >= std::max<size_t>(this->MaxFragments, 1))
+      {
+        this->CompositeFragments(frame);
+        ++stats.Overflows;
+      }
       return;
     }
     if (!(frame.FrontDepth[pix] < std::numeric_limits<float>::infinity()))
@@ -804,6 +803,24 @@ private:
   };
   bool Deferred = false;
   std::vector<Fragment> Fragments;
+
+  /// Composites the kept fragments, per pixel by depth, and drops them.
+  void CompositeFragments(Frame& frame)
+  {
+    std::stable_sort(this->Fragments.begin(), this->Fragments.end(),
+      [](const Fragment& a, const Fragment& b)
+      { return a.Pixel < b.Pixel || (a.Pixel == b.Pixel && a.D < b.D); });
+    for (const Fragment& f : this->Fragments)
+    {
+      Pixel& out = frame.Color[f.Pixel];
+      if (out.Saturated())
+        continue;
+      if (!(frame.FrontDepth[f.Pixel] < std::numeric_limits<float>::infinity()))
+        frame.FrontDepth[f.Pixel] = f.D;
+      CompositeUnder(out, f.R, f.G, f.B, f.A);
+    }
+    this->Fragments.clear();
+  }
 
   ForwardDifferencer FD;
   std::vector<double> Sheet;

@@ -662,6 +662,7 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
   const bool limit = this->UseMonotoneLimiter != 0;
   const vtkIdType ncells = in.NumberOfCells();
   bool aborted = false; // set between chunks, on this thread
+  long long overflows = 0;
 
   vtkBezierVolumeThreads::Run(this->NumberOfThreads,
     [&]()
@@ -864,8 +865,17 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
       this->NumberOfSamples = total.Samples;
       this->NumberOfSegmentsComposited = total.Composited;
       this->NumberOfRedundantSamples = total.Redundant;
+      overflows = total.Overflows;
       this->CompositeTime = Milliseconds(t2);
     });
+  if (overflows > 0)
+  {
+    vtkWarningMacro("A visibility cycle of " << this->NumberOfCellsInCycles
+                                             << " cells had more ray segments than kept at once ("
+                                             << overflows
+                                             << " early flushes): its order is exact only within "
+                                                "each batch.");
+  }
   return !aborted;
 }
 

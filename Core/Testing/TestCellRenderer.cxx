@@ -6,7 +6,9 @@
 //   path length of the pixel's ray through the slab (parallel and perspective);
 // - opaque depth in the middle of the slab cuts the path there;
 // - a single cell in PerLayer mode composites to alpha_voxel, with the thickness N to
-//   1 - (1 - a)^(1/N); None composites its segments at the raw opacity.
+//   1 - (1 - a)^(1/N); None composites its segments at the raw opacity;
+// - deferred mode (visibility cycles) gives the direct image bit for bit on cells already in
+//   order, also when its fragment store overflows and composites in batches.
 #include "bvCatmullRom.h"
 #include "bvCellRenderer.h"
 #include "bvRasterizer.h"
@@ -245,8 +247,80 @@ void TestEarlyTermination()
   BV_CHECK(hi <= 1.f, "opacity above 1: %.6f", hi);
 }
 
+// Deferred mode (the cells of a visibility cycle), on the slab with its height as data and a
+// colour ramp over it: the fragments sorted per pixel come in the order direct compositing of
+// the cells front to back uses, so the image is the same bit for bit, with the cells given back
+// to front, and with them front to back while the fragment store overflows and composites in
+// batches. Direct compositing back to front is not (the check can fail).
+void TestDeferred()
+{
+  const int dims[3] = { N, N, N };
+  auto node = [](int i, int j, int k, int ch)
+  { return ch < 3 ? bvtest::SlabNode(i, j, k, ch) : bvtest::SlabNode(i, j, k, 2) / L; };
+  auto ok = [](int, int, int) { return true; };
+  bv::TransferFunctionTable tf;
+  tf.Build(64, 0.0, 1.0,
+    [](double s, float c[4])
+    {
+      c[0] = float(s);
+      c[1] = 0.2f;
+      c[2] = float(1.0 - s);
+      c[3] = 0.8f;
+    });
+  bv::RenderSettings settings;
+  settings.UnitDistance = UnitDistance;
+  // defer: < 0 directly, 0 deferred, > 0 deferred keeping at most that many fragments.
+  auto render = [&](bv::Frame& frame, bv::RenderStatistics& stats, int defer, bool backToFront)
+  {
+    SetupTopCamera(frame, 48, true); // parallel: the layer order is the visibility order
+    bv::CellRenderer renderer;
+    if (defer >= 0)
+      renderer.BeginDeferred();
+    if (defer > 0)
+      renderer.MaxFragments = size_t(defer);
+    std::vector<double> ctrl(64 * 4), scratch;
+    for (int layer = 0; layer < N - 1; ++layer)
+      for (int cj = 0; cj < N - 1; ++cj)
+        for (int ci = 0; ci < N - 1; ++ci)
+        {
+          const int ck = backToFront ? layer : N - 2 - layer; // the eye is above
+          bv::GridCellControlPoints(
+            dims, ci, cj, ck, 4, 1.0, nullptr, node, ok, ctrl.data(), scratch);
+          renderer.RenderCell(ctrl.data(), tf, settings, frame, frame.Bounds(), stats);
+        }
+    if (defer >= 0)
+      renderer.FlushDeferred(frame);
+  };
+  bv::Frame direct, deferred, batches, wrong;
+  bv::RenderStatistics s0, s1, s2, s3;
+  render(direct, s0, -1, false);
+  render(deferred, s1, 0, true);
+  render(batches, s2, 500, false);
+  render(wrong, s3, -1, true);
+  const double wrongPsnr = bvtest::FramePsnr(direct, wrong, [](double) {});
+  BV_CHECK(wrongPsnr < 40.0, "back to front composited directly: %.1f dB", wrongPsnr);
+  int differ[2] = { 0, 0 };
+  for (size_t i = 0; i < direct.Color.size(); ++i)
+  {
+    const bv::Pixel& a = direct.Color[i];
+    int k = 0;
+    for (const bv::Frame* f : { &deferred, &batches })
+    {
+      const bv::Pixel& b = f->Color[i];
+      differ[k++] += a.R != b.R || a.G != b.G || a.B != b.B || a.A != b.A ||
+        direct.FrontDepth[i] != f->FrontDepth[i];
+    }
+  }
+  BV_CHECK(differ[0] == 0 && differ[1] == 0,
+    "deferred images differ from direct compositing at %d / %d pixels", differ[0], differ[1]);
+  BV_CHECK(s1.Overflows == 0 && s2.Overflows > 10 && s2.Composited == s0.Composited,
+    "overflows %lld / %lld, composited %lld vs %lld", s1.Overflows, s2.Overflows, s2.Composited,
+    s0.Composited);
+}
+
 int main()
 {
+  TestDeferred();
   TestEarlyTermination();
   TestRasterizerWatertight();
   for (bool parallel : { true, false })

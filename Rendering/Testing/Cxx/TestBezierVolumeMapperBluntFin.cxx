@@ -74,7 +74,7 @@ int TestBezierVolumeMapperBluntFin(int argc, char* argv[])
   win->Render();
   std::cout << "blunt fin: " << mapper->GetNumberOfCellsRendered() << " cells, "
             << mapper->GetNumberOfSegmentsComposited() << " segments, "
-            << mapper->GetNumberOfCellsInCycles() << " forced out of cycles, "
+            << mapper->GetNumberOfCellsInCycles() << " in visibility cycles, "
             << mapper->GetSetupTime() + mapper->GetSortTime() + mapper->GetCompositeTime()
             << " ms\n";
   int failures = 0;
