@@ -19,7 +19,6 @@
 #define bvCatmullRom_h
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -31,51 +30,6 @@ namespace bv
 /// Documented range of the tension beta; 1 is plain Catmull-Rom, 0 gives zero tangents.
 constexpr double MinimumTension = 0.0;
 constexpr double MaximumTension = 2.0;
-
-/**
- * Weights W such that Bezier point m of the segment is sum_k W[m][k] * P_{s-1+k}.
- * hasLeft: P_{s-1} exists; hasRight: P_{s+2} exists. P_s and P_{s+1} always exist.
- */
-inline std::array<std::array<double, 4>, 4> SegmentWeights(double beta, bool hasLeft, bool hasRight)
-{
-  // Tangent at P_s (coefficients over the window P_{s-1} .. P_{s+2}).
-  std::array<double, 4> d0{ 0, 0, 0, 0 };
-  if (hasLeft)
-  {
-    d0 = { -0.5 * beta, 0.0, 0.5 * beta, 0.0 }; // eq. 1
-  }
-  else if (hasRight)
-  {
-    d0 = { 0.0, -1.5 * beta, 2.0 * beta, -0.5 * beta }; // second-order one-sided
-  }
-  else
-  {
-    d0 = { 0.0, -beta, beta, 0.0 }; // the only chord
-  }
-  // Tangent at P_{s+1}.
-  std::array<double, 4> d1{ 0, 0, 0, 0 };
-  if (hasRight)
-  {
-    d1 = { 0.0, -0.5 * beta, 0.0, 0.5 * beta };
-  }
-  else if (hasLeft)
-  {
-    d1 = { 0.5 * beta, -2.0 * beta, 1.5 * beta, 0.0 };
-  }
-  else
-  {
-    d1 = { 0.0, -beta, beta, 0.0 };
-  }
-  std::array<std::array<double, 4>, 4> w{};
-  w[0] = { 0, 1, 0, 0 };
-  w[3] = { 0, 0, 1, 0 };
-  for (int k = 0; k < 4; ++k)
-  {
-    w[1][k] = w[0][k] + d0[k] / 3.0; // eq. 2
-    w[2][k] = w[3][k] - d1[k] / 3.0;
-  }
-  return w;
-}
 
 /**
  * Shape-preserving (Fritsch-Carlson style) tangent limit: the tangent is zeroed at a local
@@ -106,7 +60,9 @@ inline double LimitTangent(double d, const double* chords, int nChords)
 inline void SegmentBezier(
   const double v[4], bool hasLeft, bool hasRight, double beta, bool limit, double out[4])
 {
-  // The tangents of SegmentWeights, written out (it is called for every row of every cell).
+  // Tangents at P_s and P_{s+1} (v = P_{s-1} .. P_{s+2}): central differences (eq. 1) where
+  // both neighbours exist, else second-order one-sided, else the only chord; the inner Bezier
+  // points are the ends plus or minus a third of them (eq. 2).
   double d0 = hasLeft ? 0.5 * beta * (v[2] - v[0])
     : hasRight        ? beta * (-1.5 * v[1] + 2.0 * v[2] - 0.5 * v[3])
                       : beta * (v[2] - v[1]);

@@ -141,7 +141,6 @@ struct RenderStatistics
   long long Overflows = 0;  ///< deferred fragments composited early (MaxFragments reached)
   void Add(const RenderStatistics& o)
   {
-    this->Overflows += o.Overflows;
     this->Cells += o.Cells;
     this->Culled += o.Culled;
     this->Invalid += o.Invalid;
@@ -149,6 +148,7 @@ struct RenderStatistics
     this->Composited += o.Composited;
     this->Redundant += o.Redundant;
     this->Hidden += o.Hidden;
+    this->Overflows += o.Overflows;
   }
 };
 
@@ -273,7 +273,7 @@ public:
             const double* a = oc + NC * AxisIndex(axis, i, j, k);
             const double* b = oc + NC * AxisIndex(axis, i + 1, j, k);
             if (allInFront)
-              s += ScreenDistance(frame, a, b);
+              s += ScreenDistance(a, b);
             dv += std::fabs(b[4] - a[4]);
           }
           screenLen[axis] = std::max(screenLen[axis], s);
@@ -604,10 +604,9 @@ private:
       CubicBasis(static_cast<double>(i) / n, &out[4 * static_cast<size_t>(i)], derivative);
   }
 
-  /// Screen distance in pixels between two control points (clip x, y, w in channels 0-2).
-  static double ScreenDistance(const Frame& frame, const double* a, const double* b)
+  /// Screen distance in pixels between two control points (screen x, y in channels 6-7).
+  static double ScreenDistance(const double* a, const double* b)
   {
-    (void)frame;
     const double dx = b[6] - a[6], dy = b[7] - a[7];
     return std::sqrt(dx * dx + dy * dy); // not std::hypot: a libm call, 7% of a small cell
   }
@@ -696,7 +695,7 @@ private:
           {
             const double* p = oc + NC * best[dir == 0 ? i + 4 * j : j + 4 * i];
             const double* q = oc + NC * best[dir == 0 ? i + 1 + 4 * j : j + 4 * (i + 1)];
-            s += ScreenDistance(frame, p, q);
+            s += ScreenDistance(p, q);
           }
           len[dir] = std::max(len[dir], s);
         }
