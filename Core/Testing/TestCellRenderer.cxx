@@ -53,27 +53,36 @@ bv::TransferFunctionTable Constant(double alpha)
   return tf;
 }
 
+// Renders the slab's cells through renderer, the top layer first (the eye is above) or, with
+// backToFront, last; node gives the nodes' channels.
+template <typename NodeFn>
+void RenderSlabCells(bv::CellRenderer& renderer, NodeFn&& node, const bv::TransferFunctionTable& tf,
+  const bv::RenderSettings& settings, bv::Frame& frame, bv::RenderStatistics& stats,
+  bool backToFront = false)
+{
+  const int dims[3] = { N, N, N };
+  std::vector<double> ctrl(64 * 4), scratch;
+  auto ok = [](int, int, int) { return true; };
+  for (int layer = 0; layer < N - 1; ++layer)
+    for (int cj = 0; cj < N - 1; ++cj)
+      for (int ci = 0; ci < N - 1; ++ci)
+      {
+        const int ck = backToFront ? layer : N - 2 - layer;
+        bv::GridCellControlPoints(
+          dims, ci, cj, ck, 4, 1.0, nullptr, node, ok, ctrl.data(), scratch);
+        BV_CHECK(renderer.RenderCell(ctrl.data(), tf, settings, frame, frame.Bounds(), stats),
+          "cell %d %d %d", ci, cj, ck);
+      }
+}
+
 void RenderSlab(bv::OpacityMode mode, bv::Frame& frame, bv::RenderStatistics& stats,
   double alpha = Alpha, double unitDistance = UnitDistance)
 {
-  const int dims[3] = { N, N, N };
   bv::RenderSettings settings;
   settings.Opacity = mode;
   settings.UnitDistance = unitDistance;
   bv::CellRenderer renderer;
-  std::vector<double> ctrl(64 * 4), scratch;
-  auto ok = [](int, int, int) { return true; };
-  const bv::TransferFunctionTable tf = Constant(alpha);
-  // Front to back: the eye is above (+z), so the top layer of cells first.
-  for (int ck = N - 2; ck >= 0; --ck)
-    for (int cj = 0; cj < N - 1; ++cj)
-      for (int ci = 0; ci < N - 1; ++ci)
-      {
-        bv::GridCellControlPoints(
-          dims, ci, cj, ck, 4, 1.0, nullptr, Node, ok, ctrl.data(), scratch);
-        BV_CHECK(renderer.RenderCell(ctrl.data(), tf, settings, frame, frame.Bounds(), stats),
-          "cell %d %d %d", ci, cj, ck);
-      }
+  RenderSlabCells(renderer, Node, Constant(alpha), settings, frame, stats);
 }
 
 void TestRasterizerWatertight()
@@ -254,10 +263,8 @@ void TestEarlyTermination()
 // batches. Direct compositing back to front is not (the check can fail).
 void TestDeferred()
 {
-  const int dims[3] = { N, N, N };
   auto node = [](int i, int j, int k, int ch)
   { return ch < 3 ? bvtest::SlabNode(i, j, k, ch) : bvtest::SlabNode(i, j, k, 2) / L; };
-  auto ok = [](int, int, int) { return true; };
   bv::TransferFunctionTable tf;
   tf.Build(64, 0.0, 1.0,
     [](double s, float c[4])
@@ -278,16 +285,7 @@ void TestDeferred()
       renderer.BeginDeferred();
     if (defer > 0)
       renderer.MaxFragments = size_t(defer);
-    std::vector<double> ctrl(64 * 4), scratch;
-    for (int layer = 0; layer < N - 1; ++layer)
-      for (int cj = 0; cj < N - 1; ++cj)
-        for (int ci = 0; ci < N - 1; ++ci)
-        {
-          const int ck = backToFront ? layer : N - 2 - layer; // the eye is above
-          bv::GridCellControlPoints(
-            dims, ci, cj, ck, 4, 1.0, nullptr, node, ok, ctrl.data(), scratch);
-          renderer.RenderCell(ctrl.data(), tf, settings, frame, frame.Bounds(), stats);
-        }
+    RenderSlabCells(renderer, node, tf, settings, frame, stats, backToFront);
     if (defer >= 0)
       renderer.FlushDeferred(frame);
   };

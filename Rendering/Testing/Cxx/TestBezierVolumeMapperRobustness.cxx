@@ -400,6 +400,7 @@ void TestCameras()
       static_cast<long long>(mapper->GetNumberOfCellsRendered()));
     mapper->SetRenderMethodToReference();
     Render(mapper, cam.C, 32, ok, ref);
+    BVM_CHECK(ok, "zoom: the reference failed");
     // Still accurate there: a cell's step counts are capped, not its geometry clipped.
     const double psnr = RgbPsnr(fd, ref);
     std::printf("zoom camera: PSNR %.1f dB against the reference\n", psnr);
@@ -453,13 +454,14 @@ void TestVisibilityCycle()
     auto property = HueRampProperty(0.0, 1.0, 0.9, 0.15);
     vtkNew<vtkFloatArray> fd, minz, ref;
     auto mapper = Mapper(ring, m);
-    bool ok = false;
-    Render(mapper, cam, 96, ok, fd, property);
+    bool ok[3] = { false, false, false };
+    const double sum = Render(mapper, cam, 96, ok[0], fd, property);
     const vtkIdType inCycles = mapper->GetNumberOfCellsInCycles();
     mapper->SetSortModeToMinZ();
-    Render(mapper, cam, 96, ok, minz, property);
+    Render(mapper, cam, 96, ok[1], minz, property);
     mapper->SetRenderMethodToReference();
-    Render(mapper, cam, 96, ok, ref, property);
+    Render(mapper, cam, 96, ok[2], ref, property);
+    BVM_CHECK(ok[0] && ok[1] && ok[2] && sum > 10.0, "twisted ring: a render failed");
     const double psnr = RgbPsnr(fd, ref), psnrMinZ = RgbPsnr(minz, ref);
     std::printf("twisted ring (%s): %lld cells in cycles; PSNR %.1f dB against the reference "
                 "(MinZ order: %.1f dB)\n",
