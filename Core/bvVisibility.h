@@ -293,17 +293,15 @@ inline int64_t StructuredNeighbour(const int cells[3], int64_t c, int f)
 
 /**
  * Front/behind face masks of the cells of a structured grid of dims[0] x dims[1] x dims[2]
- * points, point(i, j, k) its positions. Each interior face is decided once, by the plane of its
- * corners oriented along the lower cell's edges that cross it.
+ * points, point(i, j, k) its positions, or-ed into front[c] and behind[c] (one per cell, cells
+ * numbered i fastest). Each interior face is decided once, by the plane of its corners oriented
+ * along the lower cell's edges that cross it.
  */
 template <typename PointFn>
-void StructuredFaceOrder(const int dims[3], PointFn&& point, const ViewPoint& view,
-  std::vector<uint8_t>& front, std::vector<uint8_t>& behind)
+void StructuredFaceOrder(
+  const int dims[3], PointFn&& point, const ViewPoint& view, uint8_t* front, uint8_t* behind)
 {
   const int cells[3] = { dims[0] - 1, dims[1] - 1, dims[2] - 1 };
-  const int64_t n = static_cast<int64_t>(cells[0]) * cells[1] * cells[2];
-  front.assign(static_cast<size_t>(n), 0);
-  behind.assign(static_cast<size_t>(n), 0);
   for (int axis = 0; axis < 3; ++axis)
   {
     const int a = (axis + 1) % 3, b = (axis + 2) % 3;
@@ -347,6 +345,17 @@ void StructuredFaceOrder(const int dims[3], PointFn&& point, const ViewPoint& vi
           }
         }
   }
+}
+
+/// StructuredFaceOrder into front and behind, resized to the cell count and cleared first.
+template <typename PointFn>
+void StructuredFaceOrder(const int dims[3], PointFn&& point, const ViewPoint& view,
+  std::vector<uint8_t>& front, std::vector<uint8_t>& behind)
+{
+  const int64_t n = static_cast<int64_t>(dims[0] - 1) * (dims[1] - 1) * (dims[2] - 1);
+  front.assign(static_cast<size_t>(n), 0);
+  behind.assign(static_cast<size_t>(n), 0);
+  StructuredFaceOrder(dims, std::forward<PointFn>(point), view, front.data(), behind.data());
 }
 
 } // namespace bv

@@ -4,17 +4,21 @@
 #include "vtkBezierVolumeGridNodes.h"
 #include "vtkBezierVolumeThreads.h"
 
+#include "vtkBoundingBox.h"
 #include "vtkCamera.h"
 #include "vtkCellData.h"
 #include "vtkCellType.h"
 #include "vtkColorTransferFunction.h"
 #include "vtkCommand.h"
+#include "vtkCompositeDataIterator.h"
+#include "vtkCompositeDataSet.h"
 #include "vtkDataArray.h"
 #include "vtkDataObject.h"
 #include "vtkDoubleArray.h"
 #include "vtkFloatArray.h"
 #include "vtkHigherOrderHexahedron.h"
 #include "vtkInformation.h"
+#include "vtkMath.h"
 #include "vtkMatrix4x4.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
@@ -43,6 +47,7 @@
 #include <cmath>
 #include <cstdint>
 #include <exception>
+#include <memory>
 #include <string>
 #include <type_traits>
 #include <unordered_map>
@@ -104,23 +109,20 @@ double Milliseconds(double t0)
 } // namespace
 
 //------------------------------------------------------------------------------
-// Input cache (rebuilt when the input, its scalars or the scalar selection change) and the
-// per-frame cell state: depth key, screen box, activity, face order.
-class vtkBezierVolumeMapper::vtkInternals
+// One dataset of the input (the input itself, or one leaf of a composite input): its cache,
+// rebuilt when the dataset, its scalars or the scalar selection change.
+struct vtkBezierVolumeBlock
 {
-public:
-  // What the cache was built from.
   vtkDataSet* Input = nullptr;
   vtkMTimeType InputTime = 0;
   vtkDataArray* Scalars = nullptr;
   vtkMTimeType ScalarsTime = 0;
-  int Component = -2; // -1 magnitude
-  bool Valid = false;
-
-  bool Structured = false;
+  int Component = -2;   // -1 magnitude
+  vtkIdType Offset = 0; // its first cell in the mapper's numbering
   double Range[2] = { 0.0, 1.0 };
   int SmallestCellCount = 1;
 
+  bool Structured = false;
   // Structured input.
   vtkBezierVolumeGridNodes Nodes;
   int Cells[3] = { 0, 0, 0 };
@@ -131,16 +133,6 @@ public:
   std::vector<std::array<uint8_t, 3>> Degrees;
   std::vector<vtkIdType> Neighbours; // 6 per renderable cell
   std::vector<double> PointScalars;
-  vtkIdType UnsupportedCells = 0;
-
-  // Per frame.
-  bv::Frame Frame;
-  std::vector<unsigned char> Image;
-  std::vector<float> Key;
-  std::vector<CompactRect> Box;
-  std::vector<uint8_t> Active, Front, Behind;
-  std::vector<int64_t> Order;
-  std::vector<uint8_t> Cycle; // bv::CycleMark of each position of Order
 
   vtkIdType NumberOfCells() const
   {
@@ -149,40 +141,45 @@ public:
       : static_cast<vtkIdType>(this->CellIds.size());
   }
 
-  /// Per cell of this frame (on vtkSMPTools threads): Active (control points finite, not
-  /// skipped), its screen box and its depth key (smallest view depth of its control points).
-  void CellBoxes(bool trilinear, double beta, bool limit)
+  size_t MemorySize() const
   {
-    const vtkIdType ncells = this->NumberOfCells();
-    this->Key.assign(static_cast<size_t>(ncells), 0.f);
-    this->Box.assign(static_cast<size_t>(ncells), CompactRect{});
-    this->Active.assign(static_cast<size_t>(ncells), 0);
-    vtkSMPThreadLocal<std::vector<double>> scratch;
-    vtkSMPTools::For(0, ncells,
-      [&](vtkIdType begin, vtkIdType end)
-      {
-        std::vector<double>& s = scratch.Local();
-        double ctrl[256];
-        for (vtkIdType c = begin; c < end; ++c)
-        {
-          double minDepth = 0.0;
-          bv::PixelRect box;
-          if (this->ControlPoints(c, trilinear, beta, limit, ctrl, s) &&
-            bv::CellRenderer::CellBounds(ctrl, this->Frame, this->Frame.Bounds(), box, minDepth))
-          {
-            this->Box[c] = CompactRect(box);
-            this->Active[c] = 1;
-            this->Key[c] = static_cast<float>(minDepth);
-          }
-        }
-      });
+    return this->Nodes.GetMemorySize() + this->CellIds.capacity() * sizeof(vtkIdType) +
+      this->Degrees.capacity() * 3 + this->Neighbours.capacity() * sizeof(vtkIdType) +
+      this->PointScalars.capacity() * sizeof(double);
   }
 
-  /// RenderMethod REFERENCE: the cells' rays integrated exactly, in row tiles.
-  bool RenderReference(vtkBezierVolumeMapper* self, const bv::TransferFunctionTable& table,
-    const bv::RenderSettings& settings, vtkRenderWindow* abortWindow);
+  /// The neighbour of (local) cell c through face f (0 -i, 1 +i, 2 -j, 3 +j, 4 -k, 5 +k for
+  /// structured cells, HexFaces for unstructured ones) in this block, -1 where none.
+  int64_t Neighbour(int64_t c, int f) const
+  {
+    return this->Structured ? bv::StructuredNeighbour(this->Cells, c, f)
+                            : static_cast<int64_t>(this->Neighbours[6 * c + f]);
+  }
 
-  /// 64 control points (x, y, z, scalar) of renderable cell c. False when the cell is skipped.
+  /// Corner v (VTK hexahedron order) of local cell c.
+  glm::dvec3 Corner(vtkIdType c, int v) const
+  {
+    if (this->Structured)
+    {
+      const int i =
+        static_cast<int>(c % this->Cells[0]) + ((v == 1 || v == 2 || v == 5 || v == 6) ? 1 : 0);
+      const int j = static_cast<int>((c / this->Cells[0]) % this->Cells[1]) +
+        ((v == 2 || v == 3 || v == 6 || v == 7) ? 1 : 0);
+      const int k =
+        static_cast<int>(c / (static_cast<vtkIdType>(this->Cells[0]) * this->Cells[1])) +
+        (v >= 4 ? 1 : 0);
+      return glm::dvec3(this->Nodes.NodeValue(i, j, k, 0), this->Nodes.NodeValue(i, j, k, 1),
+        this->Nodes.NodeValue(i, j, k, 2));
+    }
+    const vtkIdType* pts = nullptr;
+    vtkIdType npts = 0;
+    this->Grid->GetCellPoints(this->CellIds[c], npts, pts);
+    double x[3];
+    this->Grid->GetPoints()->GetPoint(pts[v], x);
+    return glm::dvec3(x[0], x[1], x[2]);
+  }
+
+  /// 64 control points (x, y, z, scalar) of local cell c. False when the cell is skipped.
   bool ControlPoints(vtkIdType c, bool trilinear, double beta, bool limit, double* out,
     std::vector<double>& scratch) const
   {
@@ -232,6 +229,119 @@ public:
     bv::ElevateSolidToCubic(scratch.data(), order, 4, out);
     return true;
   }
+
+  /// Builds the cache of input with scalars (component, or -1 magnitude). False (after an
+  /// error message prefixed by `name`) when the dataset has nothing to render.
+  bool Prepare(vtkDataSet* input, vtkDataArray* scalars, int component, const std::string& name,
+    vtkObject* self);
+};
+
+//------------------------------------------------------------------------------
+// The input cache (all blocks, and the faces joining them) and the per-frame cell state: depth
+// key, screen box, activity, face order. Cells are numbered block after block.
+class vtkBezierVolumeMapper::vtkInternals
+{
+public:
+  // What the cache was built from.
+  vtkDataObject* Input = nullptr;
+  vtkMTimeType InputTime = 0;
+  bool Valid = false;
+
+  std::vector<std::unique_ptr<vtkBezierVolumeBlock>> Blocks;
+  double Range[2] = { 0.0, 1.0 };
+  double Bounds[6] = { 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 };
+  int SmallestCellCount = 1;
+  // Boundary faces of two cells (of two blocks, or across a seam of one) whose corners
+  // coincide: face ids 6 c + f of both, and the neighbour of each through it.
+  std::vector<std::array<int64_t, 2>> Joins;
+  std::unordered_map<int64_t, int64_t> Joined;
+
+  // Per frame.
+  bv::Frame Frame;
+  std::vector<unsigned char> Image;
+  std::vector<float> Key;
+  std::vector<CompactRect> Box;
+  std::vector<uint8_t> Active, Front, Behind;
+  std::vector<int64_t> Order;
+  std::vector<uint8_t> Cycle; // bv::CycleMark of each position of Order
+
+  vtkIdType NumberOfCells() const
+  {
+    return this->Blocks.empty()
+      ? 0
+      : this->Blocks.back()->Offset + this->Blocks.back()->NumberOfCells();
+  }
+
+  /// The block holding cell c.
+  const vtkBezierVolumeBlock& BlockOf(int64_t c) const
+  {
+    if (this->Blocks.size() == 1)
+      return *this->Blocks[0];
+    auto it = std::upper_bound(this->Blocks.begin(), this->Blocks.end(), c,
+      [](int64_t v, const std::unique_ptr<vtkBezierVolumeBlock>& b) { return v < b->Offset; });
+    return **(it - 1);
+  }
+
+  /// The neighbour of cell c through its face f, in its block or joined; -1 where none.
+  int64_t Neighbour(int64_t c, int f) const
+  {
+    const vtkBezierVolumeBlock& b = this->BlockOf(c);
+    const int64_t m = b.Neighbour(c - b.Offset, f);
+    if (m >= 0)
+      return m + b.Offset;
+    if (this->Joined.empty())
+      return -1;
+    auto it = this->Joined.find(6 * c + f);
+    return it == this->Joined.end() ? -1 : it->second;
+  }
+
+  /// 64 control points (x, y, z, scalar) of cell c. False when the cell is skipped.
+  bool ControlPoints(vtkIdType c, bool trilinear, double beta, bool limit, double* out,
+    std::vector<double>& scratch) const
+  {
+    const vtkBezierVolumeBlock& b = this->BlockOf(c);
+    return b.ControlPoints(c - b.Offset, trilinear, beta, limit, out, scratch);
+  }
+
+  /// Finds the boundary faces of the cells (no neighbour in their block) whose four distinct
+  /// corners coincide exactly with one other such face, and joins the two cells.
+  void JoinFaces();
+
+  /// Front/behind face masks of every cell for the viewer (the topological sort's input).
+  void FaceOrder(const bv::ViewPoint& view);
+
+  /// Per cell of this frame (on vtkSMPTools threads): Active (control points finite, not
+  /// skipped), its screen box and its depth key (smallest view depth of its control points).
+  void CellBoxes(bool trilinear, double beta, bool limit)
+  {
+    const vtkIdType ncells = this->NumberOfCells();
+    this->Key.assign(static_cast<size_t>(ncells), 0.f);
+    this->Box.assign(static_cast<size_t>(ncells), CompactRect{});
+    this->Active.assign(static_cast<size_t>(ncells), 0);
+    vtkSMPThreadLocal<std::vector<double>> scratch;
+    vtkSMPTools::For(0, ncells,
+      [&](vtkIdType begin, vtkIdType end)
+      {
+        std::vector<double>& s = scratch.Local();
+        double ctrl[256];
+        for (vtkIdType c = begin; c < end; ++c)
+        {
+          double minDepth = 0.0;
+          bv::PixelRect box;
+          if (this->ControlPoints(c, trilinear, beta, limit, ctrl, s) &&
+            bv::CellRenderer::CellBounds(ctrl, this->Frame, this->Frame.Bounds(), box, minDepth))
+          {
+            this->Box[c] = CompactRect(box);
+            this->Active[c] = 1;
+            this->Key[c] = static_cast<float>(minDepth);
+          }
+        }
+      });
+  }
+
+  /// RenderMethod REFERENCE: the cells' rays integrated exactly, in row tiles.
+  bool RenderReference(vtkBezierVolumeMapper* self, const bv::TransferFunctionTable& table,
+    const bv::RenderSettings& settings, vtkRenderWindow* abortWindow);
 };
 
 //------------------------------------------------------------------------------
@@ -263,7 +373,29 @@ int vtkBezierVolumeMapper::FillInputPortInformation(int vtkNotUsed(port), vtkInf
   info->Remove(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE());
   info->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkStructuredGrid");
   info->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkUnstructuredGrid");
+  info->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkCompositeDataSet");
   return 1;
+}
+
+//------------------------------------------------------------------------------
+double* vtkBezierVolumeMapper::GetBounds()
+{
+  vtkMath::UninitializeBounds(this->Bounds);
+  if (this->GetNumberOfInputConnections(0) < 1)
+  {
+    return this->Bounds;
+  }
+  this->Update();
+  vtkDataObject* input = this->GetInputDataObject(0, 0);
+  if (auto ds = vtkDataSet::SafeDownCast(input))
+  {
+    ds->GetBounds(this->Bounds);
+  }
+  else if (auto cds = vtkCompositeDataSet::SafeDownCast(input))
+  {
+    cds->GetBounds(this->Bounds);
+  }
+  return this->Bounds;
 }
 
 //------------------------------------------------------------------------------
@@ -275,13 +407,18 @@ vtkIdType vtkBezierVolumeMapper::GetStateMemorySize()
     return static_cast<vtkIdType>(
       v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type));
   };
-  return in.Nodes.GetMemorySize() + bytes(in.CellIds) + bytes(in.Degrees) + bytes(in.Neighbours) +
-    bytes(in.PointScalars) + bytes(in.Key) + bytes(in.Box) + bytes(in.Active) + bytes(in.Front) +
-    bytes(in.Behind) + bytes(in.Order) + bytes(in.Cycle);
+  vtkIdType blocks = 0;
+  for (const auto& b : in.Blocks)
+    blocks += static_cast<vtkIdType>(b->MemorySize());
+  // The joined faces' map: buckets, and nodes of a key, a value and a link.
+  const vtkIdType joined = static_cast<vtkIdType>(
+    in.Joined.bucket_count() * sizeof(void*) + in.Joined.size() * 3 * sizeof(int64_t));
+  return blocks + bytes(in.Joins) + joined + bytes(in.Key) + bytes(in.Box) + bytes(in.Active) +
+    bytes(in.Front) + bytes(in.Behind) + bytes(in.Order) + bytes(in.Cycle);
 }
 
 //------------------------------------------------------------------------------
-void vtkBezierVolumeMapper::SetInputData(vtkDataSet* input)
+void vtkBezierVolumeMapper::SetInputData(vtkDataObject* input)
 {
   this->SetInputDataInternal(0, input);
 }
@@ -296,67 +433,14 @@ void vtkBezierVolumeMapper::ReleaseGraphicsResources(vtkWindow* win)
 }
 
 //------------------------------------------------------------------------------
-bool vtkBezierVolumeMapper::PrepareInput()
+bool vtkBezierVolumeBlock::Prepare(
+  vtkDataSet* input, vtkDataArray* scalars, int component, const std::string& name, vtkObject* self)
 {
-  vtkInternals& in = *this->Internals;
-  vtkDataSet* input = this->GetDataSetInput();
-  if (!input)
-  {
-    vtkErrorMacro("No input.");
-    in.Valid = false;
-    return false;
-  }
-  int cellFlag = 0;
-  vtkDataArray* scalars = nullptr;
-  vtkInformation* selected = this->GetInputArrayInformation(0);
-  if (selected && selected->Has(vtkDataObject::FIELD_NAME()))
-  {
-    // SetInputArrayToProcess(0, ...) takes precedence over ScalarMode / SelectScalarArray.
-    int association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
-    scalars = this->GetInputArrayToProcess(0, input, association);
-    cellFlag = association == vtkDataObject::FIELD_ASSOCIATION_CELLS ? 1 : 0;
-  }
-  else
-  {
-    scalars = vtkAbstractMapper::GetScalars(
-      input, this->ScalarMode, this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
-  }
-  if (!scalars)
-  {
-    vtkErrorMacro("No scalars to render: the input has no point scalars"
-      << (this->ArrayName && *this->ArrayName ? std::string(" named ") + this->ArrayName : "")
-      << ".");
-    in.Valid = false;
-    return false;
-  }
-  if (cellFlag)
-  {
-    vtkErrorMacro("Cell scalars are not supported: select a point data array ("
-      << (scalars->GetName() ? scalars->GetName() : "unnamed") << " is cell data).");
-    in.Valid = false;
-    return false;
-  }
-  const int ncomp = scalars->GetNumberOfComponents();
-  const int component = ncomp == 1
-    ? 0
-    : (this->VectorMode == MAGNITUDE ? -1 : std::min(this->VectorComponent, ncomp - 1));
-  if (in.Valid && in.Input == input && in.InputTime == input->GetMTime() && in.Scalars == scalars &&
-    in.ScalarsTime == scalars->GetMTime() && in.Component == component)
-  {
-    return true;
-  }
-  in.Valid = false;
-  in.Input = input;
-  in.InputTime = input->GetMTime();
-  in.Scalars = scalars;
-  in.ScalarsTime = scalars->GetMTime();
-  in.Component = component;
-  in.Grid = nullptr;
-  in.CellIds.clear();
-  in.Degrees.clear();
-  in.Neighbours.clear();
-  in.PointScalars.clear();
-  in.UnsupportedCells = 0;
+  this->Input = input;
+  this->InputTime = input->GetMTime();
+  this->Scalars = scalars;
+  this->ScalarsTime = scalars->GetMTime();
+  this->Component = component;
 
   // One scalar value per point: the component or the magnitude; non-finite values stay so
   // (their nodes or cells are skipped). Kept as a copy for unstructured input only.
@@ -364,8 +448,9 @@ bool vtkBezierVolumeMapper::PrepareInput()
   const bool structured = vtkStructuredGrid::SafeDownCast(input) != nullptr;
   if (!structured)
   {
-    in.PointScalars.resize(static_cast<size_t>(np));
+    this->PointScalars.resize(static_cast<size_t>(np));
   }
+  const int ncomp = scalars->GetNumberOfComponents();
   std::vector<double> tuple(static_cast<size_t>(ncomp));
   double lo = VTK_DOUBLE_MAX, hi = -VTK_DOUBLE_MAX;
   for (vtkIdType p = 0; p < np; ++p)
@@ -385,7 +470,7 @@ bool vtkBezierVolumeMapper::PrepareInput()
     }
     if (!structured)
     {
-      in.PointScalars[p] = v;
+      this->PointScalars[p] = v;
     }
     if (std::isfinite(v))
     {
@@ -395,165 +480,525 @@ bool vtkBezierVolumeMapper::PrepareInput()
   }
   if (!(lo <= hi))
   {
-    vtkErrorMacro(
-      "The scalars " << (scalars->GetName() ? scalars->GetName() : "") << " have no finite value.");
+    vtkErrorWithObjectMacro(self, << name << "The scalars "
+                                  << (scalars->GetName() ? scalars->GetName() : "")
+                                  << " have no finite value.");
     return false;
   }
-  in.Range[0] = lo;
-  in.Range[1] = hi;
+  this->Range[0] = lo;
+  this->Range[1] = hi;
 
   if (auto sg = vtkStructuredGrid::SafeDownCast(input))
   {
-    in.Structured = true;
-    if (!in.Nodes.InitializeReferences(sg, scalars, component, this))
+    this->Structured = true;
+    if (!this->Nodes.InitializeReferences(sg, scalars, component, self))
     {
       return false;
     }
-    const int* dims = in.Nodes.GetDimensions();
+    const int* dims = this->Nodes.GetDimensions();
     for (int a = 0; a < 3; ++a)
-      in.Cells[a] = dims[a] - 1;
-    in.SmallestCellCount = std::min({ in.Cells[0], in.Cells[1], in.Cells[2] });
-    if (in.Nodes.GetNumberOfSkippedCells() > 0)
+      this->Cells[a] = dims[a] - 1;
+    this->SmallestCellCount = std::min({ this->Cells[0], this->Cells[1], this->Cells[2] });
+    if (this->Nodes.GetNumberOfSkippedCells() > 0)
     {
-      vtkWarningMacro(<< in.Nodes.GetNumberOfSkippedCells()
-                      << " cells skipped (blanked, ghost, or with a non-finite corner).");
+      vtkWarningWithObjectMacro(
+        self, << name << this->Nodes.GetNumberOfSkippedCells()
+              << " cells skipped (blanked, ghost, or with a non-finite corner).");
     }
-    if (in.Nodes.GetNumberOfInvertedCells() > 0)
+    if (this->Nodes.GetNumberOfInvertedCells() > 0)
     {
-      vtkWarningMacro(<< in.Nodes.GetNumberOfInvertedCells()
-                      << " cells are inverted or of zero volume (rendered as they are).");
+      vtkWarningWithObjectMacro(
+        self, << name << this->Nodes.GetNumberOfInvertedCells()
+              << " cells are inverted or of zero volume (rendered as they are).");
     }
+    return true;
   }
-  else if (auto ug = vtkUnstructuredGrid::SafeDownCast(input))
+  auto ug = vtkUnstructuredGrid::SafeDownCast(input);
+  if (!ug)
   {
-    in.Structured = false;
-    in.Grid = ug;
-    if (!ug->GetPoints() || ug->GetNumberOfCells() == 0)
+    vtkErrorWithObjectMacro(
+      self, << name << "Input of type " << input->GetClassName()
+            << " is not supported: use a vtkStructuredGrid or a vtkUnstructuredGrid of (Bezier) "
+               "hexahedra.");
+    return false;
+  }
+  this->Structured = false;
+  this->Grid = ug;
+  if (!ug->GetPoints() || ug->GetNumberOfCells() == 0)
+  {
+    vtkErrorWithObjectMacro(self, << name << "The unstructured grid has no cells.");
+    return false;
+  }
+  vtkDataArray* degrees = ug->GetCellData()->GetHigherOrderDegrees();
+  const vtkIdType nc = ug->GetNumberOfCells();
+  vtkIdType badDegrees = 0, unsupported = 0;
+  for (vtkIdType c = 0; c < nc; ++c)
+  {
+    const int type = ug->GetCellType(c);
+    const vtkIdType* pts = nullptr;
+    vtkIdType npts = 0;
+    ug->GetCellPoints(c, npts, pts);
+    std::array<uint8_t, 3> d{ 1, 1, 1 };
+    if (type == VTK_HEXAHEDRON)
     {
-      vtkErrorMacro("The unstructured grid has no cells.");
-      return false;
-    }
-    vtkDataArray* degrees = ug->GetCellData()->GetHigherOrderDegrees();
-    const vtkIdType nc = ug->GetNumberOfCells();
-    vtkIdType badDegrees = 0;
-    for (vtkIdType c = 0; c < nc; ++c)
-    {
-      const int type = ug->GetCellType(c);
-      const vtkIdType* pts = nullptr;
-      vtkIdType npts = 0;
-      ug->GetCellPoints(c, npts, pts);
-      std::array<uint8_t, 3> d{ 1, 1, 1 };
-      if (type == VTK_HEXAHEDRON)
-      {
-        if (npts != 8)
-        {
-          ++badDegrees;
-          continue;
-        }
-      }
-      else if (type == VTK_BEZIER_HEXAHEDRON)
-      {
-        int o[3];
-        if (degrees && degrees->GetNumberOfComponents() >= 3)
-        {
-          double t[3];
-          degrees->GetTuple(c, t);
-          for (int a = 0; a < 3; ++a)
-            o[a] = static_cast<int>(t[a]);
-        }
-        else
-        {
-          const int n = static_cast<int>(std::lround(std::cbrt(static_cast<double>(npts)))) - 1;
-          o[0] = o[1] = o[2] = n;
-        }
-        bool ok = true;
-        for (int a = 0; a < 3; ++a)
-          ok = ok && o[a] >= 1 && o[a] <= 3;
-        if (!ok || static_cast<vtkIdType>(o[0] + 1) * (o[1] + 1) * (o[2] + 1) != npts)
-        {
-          ++badDegrees;
-          continue;
-        }
-        d = { static_cast<uint8_t>(o[0]), static_cast<uint8_t>(o[1]), static_cast<uint8_t>(o[2]) };
-      }
-      else
-      {
-        ++in.UnsupportedCells;
-        continue;
-      }
-      bool finite = true;
-      for (vtkIdType i = 0; i < npts && finite; ++i)
-      {
-        double x[3];
-        ug->GetPoints()->GetPoint(pts[i], x);
-        finite = std::isfinite(x[0]) && std::isfinite(x[1]) && std::isfinite(x[2]) &&
-          std::isfinite(in.PointScalars[pts[i]]);
-      }
-      if (!finite)
+      if (npts != 8)
       {
         ++badDegrees;
         continue;
       }
-      in.CellIds.push_back(c);
-      in.Degrees.push_back(d);
     }
-    if (in.UnsupportedCells > 0)
+    else if (type == VTK_BEZIER_HEXAHEDRON)
     {
-      vtkWarningMacro(<< in.UnsupportedCells
-                      << " cells skipped: only VTK_BEZIER_HEXAHEDRON and VTK_HEXAHEDRON cells "
-                         "are rendered.");
+      int o[3];
+      if (degrees && degrees->GetNumberOfComponents() >= 3)
+      {
+        double t[3];
+        degrees->GetTuple(c, t);
+        for (int a = 0; a < 3; ++a)
+          o[a] = static_cast<int>(t[a]);
+      }
+      else
+      {
+        const int n = static_cast<int>(std::lround(std::cbrt(static_cast<double>(npts)))) - 1;
+        o[0] = o[1] = o[2] = n;
+      }
+      bool ok = true;
+      for (int a = 0; a < 3; ++a)
+        ok = ok && o[a] >= 1 && o[a] <= 3;
+      if (!ok || static_cast<vtkIdType>(o[0] + 1) * (o[1] + 1) * (o[2] + 1) != npts)
+      {
+        ++badDegrees;
+        continue;
+      }
+      d = { static_cast<uint8_t>(o[0]), static_cast<uint8_t>(o[1]), static_cast<uint8_t>(o[2]) };
     }
-    if (badDegrees > 0)
+    else
     {
-      vtkWarningMacro(<< badDegrees
-                      << " hexahedra skipped: degrees outside 1..3 or not matching their point "
-                         "count, or non-finite points or scalars.");
+      ++unsupported;
+      continue;
     }
-    if (in.CellIds.empty())
+    bool finite = true;
+    for (vtkIdType i = 0; i < npts && finite; ++i)
     {
-      vtkErrorMacro("No renderable cell (VTK_BEZIER_HEXAHEDRON or VTK_HEXAHEDRON) in the input.");
-      return false;
+      double x[3];
+      ug->GetPoints()->GetPoint(pts[i], x);
+      finite = std::isfinite(x[0]) && std::isfinite(x[1]) && std::isfinite(x[2]) &&
+        std::isfinite(this->PointScalars[pts[i]]);
     }
-    // Face adjacency through the corner points.
-    const vtkIdType n = static_cast<vtkIdType>(in.CellIds.size());
-    in.Neighbours.assign(static_cast<size_t>(6 * n), -1);
-    std::unordered_map<FaceKey, vtkIdType, FaceKeyHash> open;
-    open.reserve(static_cast<size_t>(3 * n));
-    for (vtkIdType c = 0; c < n; ++c)
+    if (!finite)
+    {
+      ++badDegrees;
+      continue;
+    }
+    this->CellIds.push_back(c);
+    this->Degrees.push_back(d);
+  }
+  if (unsupported > 0)
+  {
+    vtkWarningWithObjectMacro(
+      self, << name << unsupported
+            << " cells skipped: only VTK_BEZIER_HEXAHEDRON and VTK_HEXAHEDRON cells are rendered.");
+  }
+  if (badDegrees > 0)
+  {
+    vtkWarningWithObjectMacro(
+      self, << name << badDegrees
+            << " hexahedra skipped: degrees outside 1..3 or not matching their point count, or "
+               "non-finite points or scalars.");
+  }
+  if (this->CellIds.empty())
+  {
+    vtkErrorWithObjectMacro(
+      self, << name
+            << "No renderable cell (VTK_BEZIER_HEXAHEDRON or VTK_HEXAHEDRON) in the input.");
+    return false;
+  }
+  // Face adjacency through the corner points.
+  const vtkIdType n = static_cast<vtkIdType>(this->CellIds.size());
+  this->Neighbours.assign(static_cast<size_t>(6 * n), -1);
+  std::unordered_map<FaceKey, vtkIdType, FaceKeyHash> open;
+  open.reserve(static_cast<size_t>(3 * n));
+  for (vtkIdType c = 0; c < n; ++c)
+  {
+    const vtkIdType* pts = nullptr;
+    vtkIdType npts = 0;
+    ug->GetCellPoints(this->CellIds[c], npts, pts);
+    for (int f = 0; f < 6; ++f)
+    {
+      FaceKey key;
+      for (int v = 0; v < 4; ++v)
+        key.Ids[v] = pts[HexFaces[f][v]];
+      std::sort(key.Ids.begin(), key.Ids.end());
+      auto it = open.find(key);
+      if (it == open.end())
+      {
+        open.emplace(key, 6 * c + f);
+      }
+      else
+      {
+        const vtkIdType other = it->second;
+        this->Neighbours[6 * c + f] = other / 6;
+        this->Neighbours[other] = c;
+        open.erase(it);
+      }
+    }
+  }
+  this->SmallestCellCount =
+    std::max(1, static_cast<int>(std::lround(std::cbrt(static_cast<double>(n)))));
+  return true;
+}
+
+//------------------------------------------------------------------------------
+void vtkBezierVolumeMapper::vtkInternals::JoinFaces()
+{
+  this->Joins.clear();
+  this->Joined.clear();
+  struct OpenFace
+  {
+    std::array<double, 12> Key; // the four corners, sorted lexicographically
+    int64_t Face;               // 6 c + f
+  };
+  std::vector<OpenFace> open;
+  auto add = [&](const vtkBezierVolumeBlock& b, vtkIdType local, int f)
+  {
+    std::array<glm::dvec3, 4> p;
+    for (int v = 0; v < 4; ++v)
+    {
+      p[v] = b.Corner(local, HexFaces[f][v]);
+      if (!std::isfinite(p[v].x) || !std::isfinite(p[v].y) || !std::isfinite(p[v].z))
+        return;
+    }
+    std::sort(p.begin(), p.end(),
+      [](const glm::dvec3& a, const glm::dvec3& c)
+      { return a.x < c.x || (a.x == c.x && (a.y < c.y || (a.y == c.y && a.z < c.z))); });
+    for (int v = 0; v < 3; ++v)
+      if (p[v] == p[v + 1])
+        return; // a collapsed face (an axis or a pole) matches too many others to decide
+    OpenFace o;
+    for (int v = 0; v < 4; ++v)
+      for (int a = 0; a < 3; ++a)
+        o.Key[3 * v + a] = p[v][a];
+    o.Face = 6 * (b.Offset + local) + f;
+    open.push_back(o);
+  };
+  for (const auto& block : this->Blocks)
+  {
+    const vtkBezierVolumeBlock& b = *block;
+    if (b.Structured)
+    {
+      const int* n = b.Cells;
+      for (int f = 0; f < 6; ++f)
+      {
+        const int axis = f / 2, u = (axis + 1) % 3, w = (axis + 2) % 3;
+        int idx[3];
+        idx[axis] = (f % 2) ? n[axis] - 1 : 0;
+        for (idx[w] = 0; idx[w] < n[w]; ++idx[w])
+          for (idx[u] = 0; idx[u] < n[u]; ++idx[u])
+            add(b,
+              idx[0] +
+                static_cast<vtkIdType>(n[0]) * (idx[1] + static_cast<vtkIdType>(n[1]) * idx[2]),
+              f);
+      }
+    }
+    else
+    {
+      for (vtkIdType c = 0; c < b.NumberOfCells(); ++c)
+        for (int f = 0; f < 6; ++f)
+          if (b.Neighbours[6 * c + f] < 0)
+            add(b, c, f);
+    }
+  }
+  std::sort(open.begin(), open.end(),
+    [](const OpenFace& a, const OpenFace& b)
+    { return a.Key < b.Key || (a.Key == b.Key && a.Face < b.Face); });
+  for (size_t i = 0; i < open.size();)
+  {
+    size_t j = i + 1;
+    while (j < open.size() && open[j].Key == open[i].Key)
+      ++j;
+    // Exactly two faces, of two cells: a shared face. More are ambiguous and stay apart.
+    if (j == i + 2 && open[i].Face / 6 != open[i + 1].Face / 6)
+    {
+      this->Joins.push_back({ open[i].Face, open[i + 1].Face });
+      this->Joined[open[i].Face] = open[i + 1].Face / 6;
+      this->Joined[open[i + 1].Face] = open[i].Face / 6;
+    }
+    i = j;
+  }
+}
+
+//------------------------------------------------------------------------------
+void vtkBezierVolumeMapper::vtkInternals::FaceOrder(const bv::ViewPoint& view)
+{
+  const vtkIdType ncells = this->NumberOfCells();
+  this->Front.assign(static_cast<size_t>(ncells), 0);
+  this->Behind.assign(static_cast<size_t>(ncells), 0);
+  auto decide = [&](int64_t c, int f, int64_t m, int back, const glm::dvec3* corner)
+  {
+    glm::dvec3 centre(0.0);
+    for (int v = 0; v < 8; ++v)
+      centre += corner[v] / 8.0;
+    const glm::dvec3 p00 = corner[HexFaces[f][0]], p10 = corner[HexFaces[f][1]],
+                     p11 = corner[HexFaces[f][2]], p01 = corner[HexFaces[f][3]];
+    const glm::dvec3 along = 0.25 * (p00 + p10 + p11 + p01) - centre;
+    const double side = view.FaceSide(p00, p10, p11, p01, along);
+    if (side == 0.0 || !std::isfinite(side))
+      return;
+    if (side > 0.0) // the viewer is outside c through f: m is in front of c
+    {
+      this->Front[c] |= static_cast<uint8_t>(1u << f);
+      this->Behind[m] |= static_cast<uint8_t>(1u << back);
+    }
+    else
+    {
+      this->Behind[c] |= static_cast<uint8_t>(1u << f);
+      this->Front[m] |= static_cast<uint8_t>(1u << back);
+    }
+  };
+  for (const auto& block : this->Blocks)
+  {
+    const vtkBezierVolumeBlock& b = *block;
+    if (b.Structured)
+    {
+      bv::StructuredFaceOrder(
+        b.Nodes.GetDimensions(),
+        [&](int i, int j, int k)
+        {
+          return glm::dvec3(b.Nodes.NodeValue(i, j, k, 0), b.Nodes.NodeValue(i, j, k, 1),
+            b.Nodes.NodeValue(i, j, k, 2));
+        },
+        view, this->Front.data() + b.Offset, this->Behind.data() + b.Offset);
+      continue;
+    }
+    vtkPoints* points = b.Grid->GetPoints();
+    for (vtkIdType c = 0; c < b.NumberOfCells(); ++c)
     {
       const vtkIdType* pts = nullptr;
       vtkIdType npts = 0;
-      ug->GetCellPoints(in.CellIds[c], npts, pts);
+      b.Grid->GetCellPoints(b.CellIds[c], npts, pts);
+      glm::dvec3 corner[8];
+      for (int v = 0; v < 8; ++v)
+      {
+        double x[3];
+        points->GetPoint(pts[v], x);
+        corner[v] = glm::dvec3(x[0], x[1], x[2]);
+      }
       for (int f = 0; f < 6; ++f)
       {
-        FaceKey key;
-        for (int v = 0; v < 4; ++v)
-          key.Ids[v] = pts[HexFaces[f][v]];
-        std::sort(key.Ids.begin(), key.Ids.end());
-        auto it = open.find(key);
-        if (it == open.end())
-        {
-          open.emplace(key, 6 * c + f);
-        }
-        else
-        {
-          const vtkIdType other = it->second;
-          in.Neighbours[6 * c + f] = other / 6;
-          in.Neighbours[other] = c;
-          open.erase(it);
-        }
+        const vtkIdType m = b.Neighbours[6 * c + f];
+        if (m < c) // decided once per face, by the lower cell (and -1: boundary)
+          continue;
+        int back = 0;
+        while (back < 6 && b.Neighbours[6 * m + back] != c)
+          ++back;
+        if (back < 6)
+          decide(b.Offset + c, f, b.Offset + m, back, corner);
       }
     }
-    in.SmallestCellCount =
-      std::max(1, static_cast<int>(std::lround(std::cbrt(static_cast<double>(n)))));
+  }
+  for (const auto& join : this->Joins)
+  {
+    const int64_t c = join[0] / 6, m = join[1] / 6;
+    const vtkBezierVolumeBlock& b = this->BlockOf(c);
+    glm::dvec3 corner[8];
+    for (int v = 0; v < 8; ++v)
+      corner[v] = b.Corner(c - b.Offset, v);
+    decide(c, static_cast<int>(join[0] % 6), m, static_cast<int>(join[1] % 6), corner);
+  }
+}
+
+//------------------------------------------------------------------------------
+bool vtkBezierVolumeMapper::PrepareInput()
+{
+  vtkInternals& in = *this->Internals;
+  vtkDataObject* input =
+    this->GetNumberOfInputConnections(0) > 0 ? this->GetInputDataObject(0, 0) : nullptr;
+  if (!input)
+  {
+    vtkErrorMacro("No input.");
+    in.Valid = false;
+    return false;
+  }
+
+  // The datasets to render: the input, or the leaves of a composite input that have cells.
+  struct Source
+  {
+    vtkDataSet* Data;
+    vtkMTimeType DataTime;
+    vtkDataArray* Scalars;
+    vtkMTimeType ScalarsTime;
+    int Component;
+    std::string Name;
+  };
+  std::vector<Source> sources;
+  auto composite = vtkCompositeDataSet::SafeDownCast(input);
+  vtkIdType unsupportedBlocks = 0;
+  if (composite)
+  {
+    vtkSmartPointer<vtkCompositeDataIterator> it;
+    it.TakeReference(composite->NewIterator());
+    for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
+    {
+      auto ds = vtkDataSet::SafeDownCast(it->GetCurrentDataObject());
+      if (ds && ds->GetNumberOfCells() == 0)
+        continue; // an empty piece: nothing to say
+      if (!vtkStructuredGrid::SafeDownCast(ds) && !vtkUnstructuredGrid::SafeDownCast(ds))
+      {
+        ++unsupportedBlocks;
+        continue;
+      }
+      sources.push_back(Source{ ds, ds->GetMTime(), nullptr, 0, 0,
+        "Block " + std::to_string(it->GetCurrentFlatIndex()) + ": " });
+    }
+  }
+  else if (auto ds = vtkDataSet::SafeDownCast(input))
+  {
+    sources.push_back(Source{ ds, ds->GetMTime(), nullptr, 0, 0, std::string() });
   }
   else
   {
     vtkErrorMacro("Input of type " << input->GetClassName()
-                                   << " is not supported: use a vtkStructuredGrid or a "
-                                      "vtkUnstructuredGrid of (Bezier) hexahedra.");
+                                   << " is not supported: use a vtkStructuredGrid, a "
+                                      "vtkUnstructuredGrid of (Bezier) hexahedra, or a composite "
+                                      "dataset of them.");
+    in.Valid = false;
     return false;
   }
+
+  // Their scalars.
+  vtkInformation* selected = this->GetInputArrayInformation(0);
+  const bool byName = selected && selected->Has(vtkDataObject::FIELD_NAME());
+  std::vector<std::string> missing;
+  for (Source& s : sources)
+  {
+    int cellFlag = 0;
+    vtkDataArray* scalars = nullptr;
+    if (byName)
+    {
+      // SetInputArrayToProcess(0, ...) takes precedence over ScalarMode / SelectScalarArray.
+      int association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
+      scalars = this->GetInputArrayToProcess(0, s.Data, association);
+      cellFlag = association == vtkDataObject::FIELD_ASSOCIATION_CELLS ? 1 : 0;
+    }
+    else
+    {
+      scalars = vtkAbstractMapper::GetScalars(
+        s.Data, this->ScalarMode, this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
+    }
+    std::string problem;
+    if (!scalars)
+    {
+      problem = "No scalars to render: the input has no point scalars" +
+        (this->ArrayName && *this->ArrayName ? std::string(" named ") + this->ArrayName
+                                             : std::string()) +
+        ".";
+    }
+    else if (cellFlag)
+    {
+      problem = std::string("Cell scalars are not supported: select a point data array (") +
+        (scalars->GetName() ? scalars->GetName() : "unnamed") + " is cell data).";
+    }
+    if (!problem.empty())
+    {
+      if (!composite)
+      {
+        vtkErrorMacro(<< problem);
+        in.Valid = false;
+        return false;
+      }
+      missing.push_back(s.Name + problem);
+      continue;
+    }
+    const int ncomp = scalars->GetNumberOfComponents();
+    s.Scalars = scalars;
+    s.ScalarsTime = scalars->GetMTime();
+    s.Component = ncomp == 1
+      ? 0
+      : (this->VectorMode == MAGNITUDE ? -1 : std::min(this->VectorComponent, ncomp - 1));
+  }
+
+  // Kept while nothing it was built from changed.
+  if (in.Valid && in.Input == input && in.InputTime == input->GetMTime())
+  {
+    size_t b = 0;
+    bool same = true;
+    for (const Source& s : sources)
+    {
+      if (!s.Scalars)
+        continue;
+      const vtkBezierVolumeBlock* block = b < in.Blocks.size() ? in.Blocks[b].get() : nullptr;
+      if (!block || block->Input != s.Data || block->InputTime != s.DataTime ||
+        block->Scalars != s.Scalars || block->ScalarsTime != s.ScalarsTime ||
+        block->Component != s.Component)
+      {
+        same = false;
+        break;
+      }
+      ++b;
+    }
+    if (same && b == in.Blocks.size())
+    {
+      return true;
+    }
+  }
+  in.Valid = false;
+  in.Input = input;
+  in.InputTime = input->GetMTime();
+  in.Blocks.clear();
+  in.Joins.clear();
+  in.Joined.clear();
+  this->NumberOfJoinedFaces = 0;
+
+  if (unsupportedBlocks > 0)
+  {
+    vtkWarningMacro(<< unsupportedBlocks << (unsupportedBlocks == 1 ? " block" : " blocks")
+                    << " skipped: only vtkStructuredGrid and vtkUnstructuredGrid blocks are "
+                       "rendered.");
+  }
+  for (const std::string& m : missing)
+  {
+    vtkWarningMacro(<< m << " The block is skipped.");
+  }
+  double lo = VTK_DOUBLE_MAX, hi = -VTK_DOUBLE_MAX;
+  int smallest = VTK_INT_MAX;
+  vtkBoundingBox bounds;
+  vtkIdType offset = 0;
+  size_t tried = 0;
+  for (const Source& s : sources)
+  {
+    if (!s.Scalars)
+      continue;
+    ++tried;
+    auto block = std::make_unique<vtkBezierVolumeBlock>();
+    block->Offset = offset;
+    if (!block->Prepare(s.Data, s.Scalars, s.Component, s.Name, this))
+    {
+      if (!composite)
+        return false;
+      continue; // the block said why
+    }
+    offset += block->NumberOfCells();
+    lo = std::min(lo, block->Range[0]);
+    hi = std::max(hi, block->Range[1]);
+    smallest = std::min(smallest, block->SmallestCellCount);
+    bounds.AddBounds(s.Data->GetBounds());
+    in.Blocks.push_back(std::move(block));
+  }
+  if (in.Blocks.empty())
+  {
+    vtkErrorMacro("Nothing to render: the composite input has "
+      << (tried == 0 ? "no vtkStructuredGrid or vtkUnstructuredGrid block with cells and point "
+                       "scalars"
+                     : "no block that can be rendered")
+      << ".");
+    return false;
+  }
+  in.Range[0] = lo;
+  in.Range[1] = hi;
+  in.SmallestCellCount = std::max(1, smallest);
+  bounds.GetBounds(in.Bounds);
+  in.JoinFaces();
+  this->NumberOfJoinedFaces = static_cast<vtkIdType>(in.Joins.size());
   in.Valid = true;
   return true;
 }
@@ -657,7 +1102,7 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
   {
     return in.RenderReference(this, table, settings, abortWindow);
   }
-  const bool trilinear = in.Structured && this->InterpolationMode == TRILINEAR;
+  const bool trilinear = this->InterpolationMode == TRILINEAR; // structured blocks only
   const double beta = this->Tension;
   const bool limit = this->UseMonotoneLimiter != 0;
   const vtkIdType ncells = in.NumberOfCells();
@@ -693,72 +1138,10 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
         view.Parallel = frame.Parallel;
         view.Eye = glm::dvec3(inv * glm::dvec4(0, 0, 0, 1));
         view.TowardViewer = glm::normalize(glm::dvec3(inv * glm::dvec4(0, 0, 1, 0)));
-        if (in.Structured)
-        {
-          const int* dims = in.Nodes.GetDimensions();
-          bv::StructuredFaceOrder(
-            dims,
-            [&](int i, int j, int k)
-            {
-              return glm::dvec3(in.Nodes.NodeValue(i, j, k, 0), in.Nodes.NodeValue(i, j, k, 1),
-                in.Nodes.NodeValue(i, j, k, 2));
-            },
-            view, in.Front, in.Behind);
-          const int cells[3] = { in.Cells[0], in.Cells[1], in.Cells[2] };
-          this->NumberOfCellsInCycles = bv::TopologicalOrder(
-            ncells, in.Key, in.Front, in.Behind, in.Active,
-            [&](int64_t c, int f) { return bv::StructuredNeighbour(cells, c, f); }, in.Order,
-            in.Cycle);
-        }
-        else
-        {
-          in.Front.assign(static_cast<size_t>(ncells), 0);
-          in.Behind.assign(static_cast<size_t>(ncells), 0);
-          vtkPoints* points = in.Grid->GetPoints();
-          for (vtkIdType c = 0; c < ncells; ++c)
-          {
-            const vtkIdType* pts = nullptr;
-            vtkIdType npts = 0;
-            in.Grid->GetCellPoints(in.CellIds[c], npts, pts);
-            glm::dvec3 corner[8], centre(0.0);
-            for (int v = 0; v < 8; ++v)
-            {
-              double x[3];
-              points->GetPoint(pts[v], x);
-              corner[v] = glm::dvec3(x[0], x[1], x[2]);
-              centre += corner[v] / 8.0;
-            }
-            for (int f = 0; f < 6; ++f)
-            {
-              const vtkIdType m = in.Neighbours[6 * c + f];
-              if (m < c) // decided once per face, by the lower cell (and -1: boundary)
-                continue;
-              const glm::dvec3 p00 = corner[HexFaces[f][0]], p10 = corner[HexFaces[f][1]],
-                               p11 = corner[HexFaces[f][2]], p01 = corner[HexFaces[f][3]];
-              const glm::dvec3 along = 0.25 * (p00 + p10 + p11 + p01) - centre;
-              const double side = view.FaceSide(p00, p10, p11, p01, along);
-              int back = 0;
-              while (back < 6 && in.Neighbours[6 * m + back] != c)
-                ++back;
-              if (back == 6 || side == 0.0 || !std::isfinite(side))
-                continue;
-              if (side > 0.0) // the viewer is outside c through f: m is in front of c
-              {
-                in.Front[c] |= static_cast<uint8_t>(1u << f);
-                in.Behind[m] |= static_cast<uint8_t>(1u << back);
-              }
-              else
-              {
-                in.Behind[c] |= static_cast<uint8_t>(1u << f);
-                in.Front[m] |= static_cast<uint8_t>(1u << back);
-              }
-            }
-          }
-          this->NumberOfCellsInCycles = bv::TopologicalOrder(
-            ncells, in.Key, in.Front, in.Behind, in.Active,
-            [&](int64_t c, int f) { return static_cast<int64_t>(in.Neighbours[6 * c + f]); },
-            in.Order, in.Cycle);
-        }
+        in.FaceOrder(view);
+        this->NumberOfCellsInCycles = bv::TopologicalOrder(
+          ncells, in.Key, in.Front, in.Behind, in.Active,
+          [&](int64_t c, int f) { return in.Neighbour(c, f); }, in.Order, in.Cycle);
       }
       this->SortTime = Milliseconds(t1);
       this->UpdateProgress(0.2);
@@ -899,14 +1282,14 @@ bool vtkBezierVolumeMapper::vtkInternals::RenderReference(vtkBezierVolumeMapper*
   ref.UnitDistance = settings.UnitDistance;
   ref.Thickness = settings.Thickness;
   ref.Tolerance = self->ReferenceTolerance;
-  const double* b = in.Input->GetBounds();
+  const double* b = in.Bounds;
   ref.ReferenceLength = std::max(std::hypot(b[1] - b[0], b[3] - b[2], b[5] - b[4]), 1e-300);
   if (!std::isfinite(ref.ReferenceLength))
   {
     ref.ReferenceLength = 1.0;
   }
 
-  const bool trilinear = in.Structured && self->InterpolationMode == TRILINEAR;
+  const bool trilinear = self->InterpolationMode == TRILINEAR; // structured blocks only
   const double beta = self->Tension;
   const bool limit = self->UseMonotoneLimiter != 0;
   const vtkIdType ncells = in.NumberOfCells();
@@ -1249,6 +1632,7 @@ void vtkBezierVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "  SegmentsComposited: " << this->NumberOfSegmentsComposited << "\n";
   os << indent << "  RedundantSamples: " << this->NumberOfRedundantSamples << "\n";
   os << indent << "  CellsInCycles: " << this->NumberOfCellsInCycles << "\n";
+  os << indent << "  JoinedFaces: " << this->NumberOfJoinedFaces << "\n";
   os << indent << "  SetupTime (ms): " << this->SetupTime << "\n";
   os << indent << "  SortTime (ms): " << this->SortTime << "\n";
   os << indent << "  CompositeTime (ms): " << this->CompositeTime << "\n";

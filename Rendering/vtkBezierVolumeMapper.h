@@ -11,7 +11,12 @@
  *   types are skipped with one warning that says how many; rational weights are ignored;
  * - a vtkStructuredGrid directly: each cell's 64 control points are built on the fly with the
  *   Catmull-Rom operator of tension Tension (or trilinearly), exactly as the filter builds them,
- *   so memory stays linear in the input.
+ *   so memory stays linear in the input;
+ * - a composite dataset of these (e.g. the PLOT3D reader's multiblock, or the filter's output
+ *   of one): its leaves are rendered together, in one visibility order. Boundary faces of two
+ *   cells whose four corners coincide exactly (the interfaces of point-matched blocks, seams of
+ *   O- and C-grids) join the two cells as neighbours for the sort. Leaves of other types, or
+ *   without the scalars, are skipped with a warning that names them.
  *
  * The scalars are chosen as other VTK volume mappers do (SetInputArrayToProcess(0, ...) if set,
  * else ScalarMode and SelectScalarArray; point data only), one component or the magnitude
@@ -65,7 +70,7 @@
 
 #include <memory> // For std::unique_ptr
 
-class vtkDataSet;
+class vtkDataObject;
 class vtkFloatArray;
 class vtkMatrix4x4;
 class vtkRayCastImageDisplayHelper;
@@ -256,8 +261,10 @@ public:
    * Render statistics of the last render: cells rendered, cells culled (off screen, hidden or
    * behind saturated pixels), cells skipped (invalid, blanked, NaN, unsupported type),
    * forward-difference samples evaluated, segments composited, redundant sheet hits skipped,
-   * cells in visibility cycles, and milliseconds per phase (setup: input and
-   * tables; sort; composite; display).
+   * cells in visibility cycles, boundary faces joined to another cell's because their corners
+   * coincide (between blocks of a composite input or across a seam of one grid; counted when
+   * the input cache is built), and milliseconds per phase (setup: input and tables; sort;
+   * composite; display).
    */
   vtkGetMacro(NumberOfCellsRendered, vtkIdType);
   vtkGetMacro(NumberOfCellsCulled, vtkIdType);
@@ -266,6 +273,7 @@ public:
   vtkGetMacro(NumberOfSegmentsComposited, vtkIdType);
   vtkGetMacro(NumberOfRedundantSamples, vtkIdType);
   vtkGetMacro(NumberOfCellsInCycles, vtkIdType);
+  vtkGetMacro(NumberOfJoinedFaces, vtkIdType);
   vtkGetMacro(SetupTime, double);
   vtkGetMacro(SortTime, double);
   vtkGetMacro(CompositeTime, double);
@@ -273,9 +281,18 @@ public:
   ///@}
 
   /**
-   * Sets the input: a vtkStructuredGrid or a vtkUnstructuredGrid of (Bezier) hexahedra.
+   * Sets the input: a vtkStructuredGrid, a vtkUnstructuredGrid of (Bezier) hexahedra, or a
+   * composite dataset of them.
    */
-  void SetInputData(vtkDataSet* input);
+  void SetInputData(vtkDataObject* input);
+
+  ///@{
+  /**
+   * Bounds of the input, a dataset or a composite dataset (after updating it).
+   */
+  double* GetBounds() VTK_SIZEHINT(6) override;
+  void GetBounds(double bounds[6]) override { this->vtkAbstractMapper3D::GetBounds(bounds); }
+  ///@}
 
   /**
    * Bytes the mapper keeps beyond its input after a render: the input cache (for structured
@@ -337,6 +354,7 @@ protected:
   vtkIdType NumberOfSegmentsComposited = 0;
   vtkIdType NumberOfRedundantSamples = 0;
   vtkIdType NumberOfCellsInCycles = 0;
+  vtkIdType NumberOfJoinedFaces = 0;
   double SetupTime = 0.0;
   double SortTime = 0.0;
   double CompositeTime = 0.0;

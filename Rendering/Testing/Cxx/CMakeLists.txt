@@ -5,7 +5,8 @@ vtk_add_test_cxx(vtkBezierVolumeRenderingCxxTests tests
   TestBezierVolumeMapperBluntFin.cxx
   TestBezierVolumeMapperNumbers.cxx,NO_VALID
   TestBezierVolumeMapperAccuracy.cxx,NO_VALID
-  TestBezierVolumeMapperRobustness.cxx,NO_VALID)
+  TestBezierVolumeMapperRobustness.cxx,NO_VALID
+  TestBezierVolumeMapperMultiBlock.cxx,NO_VALID)
 vtk_test_cxx_executable(vtkBezierVolumeRenderingCxxTests tests)
 target_compile_definitions(vtkBezierVolumeRenderingCxxTests PRIVATE
   "BEZIERVOLUME_DATA_DIR=\"${BEZIERVOLUME_DATA_DIR}\"")
