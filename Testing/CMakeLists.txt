@@ -57,6 +57,10 @@ if (BEZIERVOLUME_BUILD_PLUGIN AND BEZIERVOLUME_PVPYTHON)
   bezier_volume_test(BezierVolume-pvpython-RepresentationBluntFinCells
     ${BEZIERVOLUME_PVPYTHON} "${_bv_rep}" "$<TARGET_FILE:BezierVolume>" bluntfin-cells
     "${_bv_baselines}/BezierVolumeRepresentationBluntFin.png" "${_bv_temp}/RepresentationBluntFinCells.png")
+  # A multiblock of two structured blocks of the warped grid renders as the whole grid.
+  bezier_volume_test(BezierVolume-pvpython-RepresentationWarpedBlocks
+    ${BEZIERVOLUME_PVPYTHON} "${_bv_rep}" "$<TARGET_FILE:BezierVolume>" warped-blocks
+    "${_bv_baselines}/BezierVolumeRepresentationWarped.png" "${_bv_temp}/RepresentationWarpedBlocks.png")
   bezier_volume_test(BezierVolume-pvpython-RepresentationEditors
     ${BEZIERVOLUME_PVPYTHON} "${_bv_test_dir}/TestBezierVolumeEditors.py" "$<TARGET_FILE:BezierVolume>")
   bezier_volume_test(BezierVolume-pvpython-RepresentationState
@@ -76,6 +80,17 @@ if (BEZIERVOLUME_BUILD_PLUGIN AND BEZIERVOLUME_PVPYTHON)
         ${_bv_mpi_x} ${BEZIERVOLUME_MPIEXEC} --allow-run-as-root -np 2 ${BEZIERVOLUME_PVBATCH} --symmetric
         "${_bv_rep}" "$<TARGET_FILE:BezierVolume>" warped
         "${_bv_baselines}/BezierVolumeRepresentationWarped.png" "${_bv_temp}/mpiRepresentationWarped.png")
+      # Two structured blocks split across the ranks (each rank holds part of both), and the
+      # filter's Bezier cells redistributed by ParaView's Redistribute DataSet (kd-tree regions,
+      # each boundary cell assigned to one region): against the same serial baseline.
+      bezier_volume_test(BezierVolume-mpi-RepresentationWarpedBlocks
+        ${_bv_mpi_x} ${BEZIERVOLUME_MPIEXEC} --allow-run-as-root -np 2 ${BEZIERVOLUME_PVBATCH} --symmetric
+        "${_bv_rep}" "$<TARGET_FILE:BezierVolume>" warped-blocks
+        "${_bv_baselines}/BezierVolumeRepresentationWarped.png" "${_bv_temp}/mpiRepresentationWarpedBlocks.png")
+      bezier_volume_test(BezierVolume-mpi-RepresentationWarpedRedistributed
+        ${_bv_mpi_x} ${BEZIERVOLUME_MPIEXEC} --allow-run-as-root -np 2 ${BEZIERVOLUME_PVBATCH} --symmetric
+        "${_bv_rep}" "$<TARGET_FILE:BezierVolume>" warped-d3
+        "${_bv_baselines}/BezierVolumeRepresentationWarped.png" "${_bv_temp}/mpiRepresentationWarpedD3.png")
       # Not in the suite either: `mpirun -np 2 pvserver` with a pvpython client
       # (Testing/Python/TestPvserver.py) renders the serial image when the server ranks get
       # their X connections, but on this Xvfb set-up the server reports "remote rendering not

@@ -69,6 +69,17 @@ void OwnedBounds(vtkDataSet* ds, double bounds[6])
   }
 }
 
+// Cells of a dataset or of all the leaves of a composite dataset.
+vtkIdType CellCount(vtkDataObject* data)
+{
+  if (auto ds = vtkDataSet::SafeDownCast(data))
+  {
+    return ds->GetNumberOfCells();
+  }
+  auto cds = vtkCompositeDataSet::SafeDownCast(data);
+  return cds ? cds->GetNumberOfCells() : 0;
+}
+
 void ForwardProgress(vtkObject*, unsigned long, void* clientData, void* callData)
 {
   auto* self = static_cast<vtkBezierVolumeRepresentation*>(clientData);
@@ -136,13 +147,16 @@ int vtkBezierVolumeRepresentation::RequestData(
 {
   vtkMath::UninitializeBounds(this->DataBounds);
   this->DataSize = 0;
-  vtkDataSet* leaf = nullptr;
+  // What this piece renders: a dataset, or a composite dataset with at least one block the
+  // mapper takes (all its blocks are rendered together, in one visibility order).
+  vtkDataObject* renderable = nullptr;
+  vtkMTimeType time = 0;
   if (inputVector[0]->GetNumberOfInformationObjects() == 1)
   {
     vtkDataObject* input = vtkDataObject::GetData(inputVector[0], 0);
-    int leaves = 0;
     if (auto cds = vtkCompositeDataSet::SafeDownCast(input))
     {
+      time = cds->GetMTime();
       vtkSmartPointer<vtkCompositeDataIterator> it;
       it.TakeReference(cds->NewIterator());
       for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
@@ -151,42 +165,60 @@ int vtkBezierVolumeRepresentation::RequestData(
         if (ds && ds->GetNumberOfCells() > 0 &&
           (vtkStructuredGrid::SafeDownCast(ds) || vtkUnstructuredGrid::SafeDownCast(ds)))
         {
-          ++leaves;
-          if (!leaf)
-          {
-            leaf = ds;
-          }
+          renderable = cds;
+          time = std::max(time, ds->GetMTime());
         }
       }
-      if (leaves > 1)
-      {
-        vtkWarningMacro("Bezier Volume draws the first of the " << leaves
-                                                                << " blocks of a composite "
-                                                                   "dataset only.");
-      }
     }
-    else
+    else if ((renderable = vtkDataSet::SafeDownCast(input)))
     {
-      leaf = vtkDataSet::SafeDownCast(input);
+      time = renderable->GetMTime();
     }
   }
   // The piece handed to the view changes only when the data does (ranks without data keep one
   // empty piece): the view's ordered-compositing set-up runs collectives only when some piece
   // changed, so the ranks must agree on that.
-  if (leaf)
+  if (renderable)
   {
-    if (leaf != this->CachedInput || leaf->GetMTime() != this->CachedInputTime || !this->Cache ||
-      !this->Cache->IsA(leaf->GetClassName()))
+    if (renderable != this->CachedInput || time != this->CachedInputTime || !this->Cache ||
+      !this->Cache->IsA(renderable->GetClassName()))
     {
-      this->Cache.TakeReference(leaf->NewInstance());
-      this->Cache->ShallowCopy(leaf);
-      this->CachedInput = leaf;
-      this->CachedInputTime = leaf->GetMTime();
+      this->Cache.TakeReference(renderable->NewInstance());
+      this->Cache->ShallowCopy(renderable);
+      this->CachedInput = renderable;
+      this->CachedInputTime = time;
     }
-    OwnedBounds(this->Cache, this->DataBounds);
+    if (auto cds = vtkCompositeDataSet::SafeDownCast(this->Cache))
+    {
+      vtkSmartPointer<vtkCompositeDataIterator> it;
+      it.TakeReference(cds->NewIterator());
+      for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
+      {
+        if (auto ds = vtkDataSet::SafeDownCast(it->GetCurrentDataObject()))
+        {
+          double b[6];
+          OwnedBounds(ds, b);
+          if (vtkMath::AreBoundsInitialized(b))
+          {
+            for (int a = 0; a < 3; ++a)
+            {
+              const bool first = !vtkMath::AreBoundsInitialized(this->DataBounds);
+              this->DataBounds[2 * a] =
+                first ? b[2 * a] : std::min(this->DataBounds[2 * a], b[2 * a]);
+              this->DataBounds[2 * a + 1] =
+                first ? b[2 * a + 1] : std::max(this->DataBounds[2 * a + 1], b[2 * a + 1]);
+            }
+          }
+        }
+      }
+    }
+    else
+    {
+      OwnedBounds(vtkDataSet::SafeDownCast(this->Cache), this->DataBounds);
+    }
     this->DataSize = this->Cache->GetActualMemorySize();
   }
-  else if (!this->Cache || this->Cache->GetNumberOfCells() > 0 || this->CachedInput)
+  else if (!this->Cache || CellCount(this->Cache) > 0 || this->CachedInput)
   {
     // Ranks without data still take part in the view's collective data delivery and ordered
     // compositing: give them an empty piece, never none.
@@ -226,8 +258,7 @@ int vtkBezierVolumeRepresentation::ProcessViewRequest(
   {
     vtkAlgorithmOutput* producer = vtkPVRenderView::GetPieceProducer(inInfo, this);
     vtkDataObject* data = producer ? producer->GetProducer()->GetOutputDataObject(0) : nullptr;
-    auto ds = vtkDataSet::SafeDownCast(data);
-    if (ds && ds->GetNumberOfCells() > 0)
+    if (data && CellCount(data) > 0)
     {
       this->Mapper->SetInputConnection(producer);
       this->UpdateMapperParameters(inInfo->Has(vtkPVRenderView::USE_LOD()) != 0);

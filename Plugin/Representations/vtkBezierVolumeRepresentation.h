@@ -4,11 +4,11 @@
  * @brief   ParaView's "Bezier Volume" representation: vtkBezierVolumeMapper in a render view.
  *
  * Renders a vtkStructuredGrid (control points built on the fly, tricubic or trilinear), a
- * vtkUnstructuredGrid of Bezier or linear hexahedra, or the first such block of a composite
- * dataset (e.g. the PLOT3D reader's multiblock; further blocks are reported and not drawn)
- * with vtkBezierVolumeMapper. Colour array, lookup table, scalar opacity function and scalar
- * opacity unit distance come from ParaView's colour-map and opacity editors as for its own
- * volume representations (vtkVolumeRepresentation); the mapper's options are forwarded.
+ * vtkUnstructuredGrid of Bezier or linear hexahedra, or a composite dataset of them (e.g. the
+ * PLOT3D reader's multiblock of a multi-zone grid; all blocks are drawn together, in one
+ * visibility order) with vtkBezierVolumeMapper. Colour array, lookup table, scalar opacity function
+ * and scalar opacity unit distance come from ParaView's colour-map and opacity editors as for its
+ * own volume representations (vtkVolumeRepresentation); the mapper's options are forwarded.
  *
  * Parallel: one ghost level is requested upstream so tangents stay continuous across pieces
  * (ghost cells are not drawn); each rank renders its piece and ParaView's ordered compositing
@@ -25,7 +25,7 @@
 #include "vtkVolumeRepresentation.h"
 
 class vtkBezierVolumeMapper;
-class vtkDataSet;
+class vtkDataObject;
 
 class VTKBEZIERVOLUMEREPRESENTATIONS_EXPORT vtkBezierVolumeRepresentation
   : public vtkVolumeRepresentation
@@ -78,8 +78,8 @@ protected:
   void UpdateMapperParameters(bool lod);
 
   vtkSmartPointer<vtkBezierVolumeMapper> Mapper;
-  vtkSmartPointer<vtkDataSet> Cache;
-  vtkDataSet* CachedInput = nullptr; // identity only, never dereferenced
+  vtkSmartPointer<vtkDataObject> Cache;
+  vtkDataObject* CachedInput = nullptr; // identity only, never dereferenced
   vtkMTimeType CachedInputTime = 0;
   double ImageSampleDistance = 1.0;
   double LODImageSampleDistance = 2.0;

@@ -5,7 +5,10 @@
 CASE as in bv_scenes.setup_scene. Checks that the representation's properties reach the mapper
 and that the screenshot matches the baseline (mean error below THRESHOLD, default 0.02). Run
 with `pvbatch --symmetric` under MPI, every rank also checks that it rendered only its own
-piece: its share of the cells, with the ghost layer it received skipped.
+piece: its share of the cells, with the ghost layer it received skipped. The "warped-blocks"
+case (two blocks of the warped grid) also checks that both blocks were drawn together: all
+cells, the 144 faces between the blocks joined (serial), a part of the cells on each rank (MPI,
+as for "warped-d3", the redistributed Bezier cells).
 """
 import sys
 
@@ -38,6 +41,21 @@ if ranks > 1 and case in ("warped", "torus"):
     print("rank %d of %d: %d of %d cells rendered, %d ghost cells skipped"
           % (rank, ranks, mine, total, ghosts))
     if not (0 < mine < total and abs(mine - total / ranks) <= total / ranks / 2 and ghosts > 0):
+        print("FAIL: rank %d did not render just its own piece" % rank)
+        ok = False
+if case in ("warped-blocks", "warped-d3"):
+    import bezier_volume  # noqa: F401,F811
+    volumes = view.GetClientSideObject().GetRenderer().GetVolumes()
+    volumes.InitTraversal()
+    mapper = volumes.GetNextVolume().GetMapper()
+    drawn = mapper.GetNumberOfCellsRendered() + mapper.GetNumberOfCellsCulled()
+    joined = mapper.GetNumberOfJoinedFaces()
+    print("%s, rank %d of %d: %d cells drawn or culled, %d faces joined"
+          % (case, rank, ranks, drawn, joined))
+    if ranks == 1 and case == "warped-blocks" and (drawn != 12 ** 3 or joined != 144):
+        print("FAIL: the two blocks were not drawn together (1728 cells, 144 joined faces)")
+        ok = False
+    if ranks > 1 and not 0 < drawn < 12 ** 3:
         print("FAIL: rank %d did not render just its own piece" % rank)
         ok = False
 if rank == 0:

@@ -21,7 +21,11 @@ def setup_scene(pvs, case, view=None, size=(400, 400)):
 
     case: "bluntfin" (PLOT3D Reader -> Bezier Volume), "bluntfin-cells" (PLOT3D Reader ->
     Structured Grid To Bezier Hexahedra -> Bezier Volume), "warped" (the built-in warped grid,
-    which splits into pieces with ghost cells under MPI) or "torus" (the built-in torus).
+    which splits into pieces with ghost cells under MPI), "warped-blocks" (the same grid cut
+    into two point-matched blocks, i in [0, 6] and [6, 12], by Extract Subset and grouped: a
+    multiblock of two structured grids), "warped-d3" (the warped grid's Bezier cells, from the
+    filter, redistributed by ParaView's Redistribute DataSet, the D3 successor, as it balances
+    them over MPI ranks) or "torus" (the built-in torus).
     The colour map is the paper's hue ramp (blue low -> red high), the opacity a linear ramp.
     """
     if case.startswith("bluntfin"):
@@ -32,10 +36,17 @@ def setup_scene(pvs, case, view=None, size=(400, 400)):
             data = pvs.StructuredGridToBezierHexahedra(Input=data)
     else:
         data = pvs.BezierVolumeSource(registrationName=case)
-        if case == "warped":
+        if case.startswith("warped"):
             data.Shape = "Warped Grid"
             data.Dimensions = [13, 13, 13]
             eye, focus, unit = [2.2, -1.6, 2.4], [0.5, 0.5, 0.5], 0.25
+            if case == "warped-blocks":
+                halves = [pvs.ExtractSubset(Input=data, VOI=voi)
+                          for voi in ([0, 6, 0, 12, 0, 12], [6, 12, 0, 12, 0, 12])]
+                data = pvs.GroupDatasets(registrationName=case, Input=halves)
+            elif case == "warped-d3":
+                cells = pvs.StructuredGridToBezierHexahedra(Input=data)
+                data = pvs.RedistributeDataSet(registrationName=case, Input=cells)
         else:
             eye, focus, unit = [3.5, -5.0, 4.5], [0.0, 0.0, 0.0], 0.5
         array = "Scalars"
