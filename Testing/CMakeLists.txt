@@ -13,15 +13,19 @@ find_program(BEZIERVOLUME_PVBATCH pvbatch)
 find_program(BEZIERVOLUME_PARAVIEW paraview)
 find_program(BEZIERVOLUME_MPIEXEC NAMES mpirun mpiexec)
 find_program(BEZIERVOLUME_XVFB_RUN xvfb-run)
-# MPI ranks sharing one X server: under xvfb-run's access control the second rank's connection
-# fails now and then (measured: 1 run in 6), so the MPI tests get their own server without it.
-# Even then it happens now and then (measured: 1 run in 10): retried once on that message only.
+# X connections failing now and then ("bad X server connection", or pvserver reporting that it
+# cannot render) were Xvfb resetting itself when its last client disconnected: a process that
+# opens a second connection just then (ParaView probes the rendering capabilities with a
+# window, then opens its own) is refused. pvserver with two ranks lost a connection in 2 runs of
+# 8 without -noreset, in none of 24 with it. The MPI tests get their own server (no access
+# control, no reset); .ci/test runs ctest under one started with -noreset too. Any remaining
+# failure of that kind is retried once, on that message only.
 set(_bv_mpi_x)
 if (BEZIERVOLUME_SYSTEM_PYTHON)
   set(_bv_mpi_x ${BEZIERVOLUME_SYSTEM_PYTHON} "${_bv_test_dir}/retry_on_x_failure.py")
 endif ()
 if (BEZIERVOLUME_XVFB_RUN)
-  list(APPEND _bv_mpi_x ${BEZIERVOLUME_XVFB_RUN} -a -s "-ac -screen 0 1024x768x24")
+  list(APPEND _bv_mpi_x ${BEZIERVOLUME_XVFB_RUN} -a -s "-ac -noreset -screen 0 1024x768x24")
 endif ()
 
 # Any test's process can meet the same failure when several X clients start at once (seen as
@@ -91,13 +95,11 @@ if (BEZIERVOLUME_BUILD_PLUGIN AND BEZIERVOLUME_PVPYTHON)
         ${_bv_mpi_x} ${BEZIERVOLUME_MPIEXEC} --allow-run-as-root -np 2 ${BEZIERVOLUME_PVBATCH} --symmetric
         "${_bv_rep}" "$<TARGET_FILE:BezierVolume>" warped-d3
         "${_bv_baselines}/BezierVolumeRepresentationWarped.png" "${_bv_temp}/mpiRepresentationWarpedD3.png")
-      # Not in the suite either: `mpirun -np 2 pvserver` with a pvpython client
-      # (Testing/Python/TestPvserver.py) renders the serial image when the server ranks get
-      # their X connections, but on this Xvfb set-up the server reports "remote rendering not
-      # available" in about 1 run in 4 (X connections of several processes fail now and then),
-      # which a one-shot CI cannot absorb. Run it by hand:
-      #   xvfb-run -a -s "-ac" pvpython Testing/Python/TestPvserver.py BezierVolume.so \
-      #     Testing/Data/Baseline/BezierVolumeRepresentationWarped.png out.png
+      # `mpirun -np 2 pvserver` with a pvpython client; each server rank on an Xvfb of its own.
+      bezier_volume_test(BezierVolume-pvserver-RepresentationWarped
+        ${_bv_mpi_x} ${BEZIERVOLUME_PVPYTHON} "${_bv_test_dir}/TestPvserver.py"
+        "$<TARGET_FILE:BezierVolume>" "${_bv_baselines}/BezierVolumeRepresentationWarped.png"
+        "${_bv_temp}/pvserverRepresentationWarped.png")
       # Not in the suite: plain (non-symmetric) `mpirun -np 2 pvbatch` on the blunt fin, where
       # rank 1 has no data, hung once in ~25 runs (rank 0 in the view's ordered-compositing
       # AllGather, rank 1 back in its RMI loop); see README, known limitations. Run it by hand:

@@ -1,7 +1,7 @@
-"""Runs a command; if it fails because a process could not connect to the X server (seen now
-and then when two MPI ranks open their windows on one Xvfb at the same moment, or when two test
-suites start X clients at once: "bad X server connection", or, for pvserver, the server then
-reporting that it cannot render), runs it once more. Any other failure is reported as it is.
+"""Runs a command; if it fails because a process could not connect to the X server ("bad X
+server connection", or, for pvserver, the server then reporting that it cannot render: seen
+when Xvfb ran without -noreset and reset as its last client left, or when two test suites start
+X clients at once), runs it once more. Any other failure is reported as it is.
 
     python3 retry_on_x_failure.py COMMAND [ARGS...]
 """
