@@ -100,11 +100,16 @@ if (BEZIERVOLUME_BUILD_PLUGIN AND BEZIERVOLUME_PVPYTHON)
         ${_bv_mpi_x} ${BEZIERVOLUME_PVPYTHON} "${_bv_test_dir}/TestPvserver.py"
         "$<TARGET_FILE:BezierVolume>" "${_bv_baselines}/BezierVolumeRepresentationWarped.png"
         "${_bv_temp}/pvserverRepresentationWarped.png")
-      # Not in the suite: plain (non-symmetric) `mpirun -np 2 pvbatch` on the blunt fin, where
-      # rank 1 has no data, hung once in ~25 runs (rank 0 in the view's ordered-compositing
-      # AllGather, rank 1 back in its RMI loop); see README, known limitations. Run it by hand:
-      #   mpirun --allow-run-as-root -np 2 pvbatch Testing/Python/TestBezierVolumeRepresentation.py \
-      #     BezierVolume.so bluntfin Testing/Data/Baseline/BezierVolumeRepresentationBluntFin.png out.png
+      # Plain (non-symmetric) pvbatch on the blunt fin, a single block that the PLOT3D reader
+      # gives to rank 0 only: rank 1 renders an empty piece. It hung once in ~25 runs before
+      # the representation kept its pieces stable between updates (rank 0 in the view's
+      # ordered-compositing AllGather, rank 1 back in its RMI loop), not in 45 runs since; a
+      # hang would fail here within the timeout.
+      bezier_volume_test(BezierVolume-mpi-RepresentationBluntFinEmptyRank
+        ${_bv_mpi_x} ${BEZIERVOLUME_MPIEXEC} --allow-run-as-root -np 2 ${BEZIERVOLUME_PVBATCH}
+        "${_bv_rep}" "$<TARGET_FILE:BezierVolume>" bluntfin
+        "${_bv_baselines}/BezierVolumeRepresentationBluntFin.png" "${_bv_temp}/mpiRepresentationBluntFin.png")
+      set_tests_properties(BezierVolume-mpi-RepresentationBluntFinEmptyRank PROPERTIES TIMEOUT 180)
     endif ()
   endif ()
   if (BEZIERVOLUME_PARAVIEW)
