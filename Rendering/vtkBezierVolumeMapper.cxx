@@ -22,6 +22,8 @@
 #include "vtkMatrix4x4.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
+#include "vtkOpenGLRenderWindow.h"
+#include "vtkOpenGLState.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
@@ -1546,7 +1548,22 @@ void vtkBezierVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     }
   }
 
+  // Progress observers may run a GUI's event loop while the frame is computed (ParaView's
+  // progress bar repaints at once), and Qt's composition of its OpenGL widgets then changes
+  // the current context and its state (framebuffer bindings, viewport, blending) behind VTK's
+  // back: the image would be drawn into Qt's framebuffer and lost. VTK's state is kept here and
+  // put back, in VTK's context, before the image is drawn.
+  vtkOpenGLRenderWindow* glWindow = vtkOpenGLRenderWindow::SafeDownCast(ren->GetRenderWindow());
+  if (glWindow)
+  {
+    glWindow->GetState()->Push();
+  }
   const bool ok = this->GuardedRenderFrame(vol->GetProperty(), ren->GetRenderWindow());
+  if (glWindow)
+  {
+    glWindow->MakeCurrent();
+    glWindow->GetState()->Pop();
+  }
   if (ok && !ren->GetRenderWindow()->GetAbortRender())
   {
     const double t3 = vtkTimerLog::GetUniversalTime();
