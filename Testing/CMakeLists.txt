@@ -84,6 +84,12 @@ if (BEZIERVOLUME_BUILD_PLUGIN AND BEZIERVOLUME_PVPYTHON)
         ${_bv_mpi_x} ${BEZIERVOLUME_MPIEXEC} --allow-run-as-root -np 2 ${BEZIERVOLUME_PVBATCH} --symmetric
         "${_bv_rep}" "$<TARGET_FILE:BezierVolume>" warped
         "${_bv_baselines}/BezierVolumeRepresentationWarped.png" "${_bv_temp}/mpiRepresentationWarped.png")
+      # The warped grid written as a .pvts (a piece per rank) and read back by ParaView's reader,
+      # which splits it by extents and brings each piece its ghost layer.
+      bezier_volume_test(BezierVolume-mpi-RepresentationWarpedPvts
+        ${_bv_mpi_x} ${BEZIERVOLUME_MPIEXEC} --allow-run-as-root -np 2 ${BEZIERVOLUME_PVBATCH} --symmetric
+        "${_bv_rep}" "$<TARGET_FILE:BezierVolume>" warped-pvts
+        "${_bv_baselines}/BezierVolumeRepresentationWarped.png" "${_bv_temp}/mpiRepresentationWarpedPvts.png")
       # Two structured blocks split across the ranks (each rank holds part of both), and the
       # filter's Bezier cells redistributed by ParaView's Redistribute DataSet (kd-tree regions,
       # each boundary cell assigned to one region): against the same serial baseline.

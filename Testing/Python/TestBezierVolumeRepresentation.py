@@ -8,7 +8,8 @@ with `pvbatch --symmetric` under MPI, every rank also checks that it rendered on
 piece: its share of the cells, with the ghost layer it received skipped. The "warped-blocks"
 case (two blocks of the warped grid) also checks that both blocks were drawn together: all
 cells, the 144 faces between the blocks joined (serial), a part of the cells on each rank (MPI,
-as for "warped-d3", the redistributed Bezier cells).
+as for "warped-d3", the redistributed Bezier cells, and "warped-pvts", the grid read back from
+a .pvts, whose pieces must also bring their ghost layer).
 """
 import sys
 
@@ -43,20 +44,24 @@ if ranks > 1 and case in ("warped", "torus"):
     if not (0 < mine < total and abs(mine - total / ranks) <= total / ranks / 2 and ghosts > 0):
         print("FAIL: rank %d did not render just its own piece" % rank)
         ok = False
-if case in ("warped-blocks", "warped-d3"):
+if case in ("warped-blocks", "warped-d3", "warped-pvts"):
     import bezier_volume  # noqa: F401,F811
     volumes = view.GetClientSideObject().GetRenderer().GetVolumes()
     volumes.InitTraversal()
     mapper = volumes.GetNextVolume().GetMapper()
     drawn = mapper.GetNumberOfCellsRendered() + mapper.GetNumberOfCellsCulled()
     joined = mapper.GetNumberOfJoinedFaces()
-    print("%s, rank %d of %d: %d cells drawn or culled, %d faces joined"
-          % (case, rank, ranks, drawn, joined))
+    skipped = mapper.GetNumberOfCellsSkipped()
+    print("%s, rank %d of %d: %d cells drawn or culled, %d skipped (ghosts), %d faces joined"
+          % (case, rank, ranks, drawn, skipped, joined))
     if ranks == 1 and case == "warped-blocks" and (drawn != 12 ** 3 or joined != 144):
         print("FAIL: the two blocks were not drawn together (1728 cells, 144 joined faces)")
         ok = False
     if ranks > 1 and not 0 < drawn < 12 ** 3:
         print("FAIL: rank %d did not render just its own piece" % rank)
+        ok = False
+    if ranks > 1 and case == "warped-pvts" and skipped == 0:
+        print("FAIL: rank %d got no ghost layer from the .pvts reader" % rank)
         ok = False
 if rank == 0:
     ok = compare_images(output, baseline, threshold) and ok

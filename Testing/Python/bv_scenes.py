@@ -23,7 +23,9 @@ def setup_scene(pvs, case, view=None, size=(400, 400)):
     Structured Grid To Bezier Hexahedra -> Bezier Volume), "warped" (the built-in warped grid,
     which splits into pieces with ghost cells under MPI), "warped-blocks" (the same grid cut
     into two point-matched blocks, i in [0, 6] and [6, 12], by Extract Subset and grouped: a
-    multiblock of two structured grids), "warped-d3" (the warped grid's Bezier cells, from the
+    multiblock of two structured grids), "warped-pvts" (the same grid written as a .pvts, one
+    piece per rank, and read back by ParaView's reader, which splits it by extents and gives
+    each piece its ghost layer), "warped-d3" (the warped grid's Bezier cells, from the
     filter, redistributed by ParaView's Redistribute DataSet, the D3 successor, as it balances
     them over MPI ranks) or "torus" (the built-in torus).
     The colour map is the paper's hue ramp (blue low -> red high), the opacity a linear ramp.
@@ -44,6 +46,13 @@ def setup_scene(pvs, case, view=None, size=(400, 400)):
                 halves = [pvs.ExtractSubset(Input=data, VOI=voi)
                           for voi in ([0, 6, 0, 12, 0, 12], [6, 12, 0, 12, 0, 12])]
                 data = pvs.GroupDatasets(registrationName=case, Input=halves)
+            elif case == "warped-pvts":
+                import os
+                path = os.path.join(os.environ.get("BEZIERVOLUME_TEMP_DIR", "."), "warped.pvts")
+                pvs.SaveData(path, proxy=data)  # one piece per rank
+                pvs.Delete(data)
+                data = pvs.XMLPartitionedStructuredGridReader(registrationName=case,
+                                                              FileName=[path])
             elif case == "warped-d3":
                 cells = pvs.StructuredGridToBezierHexahedra(Input=data)
                 data = pvs.RedistributeDataSet(registrationName=case, Input=cells)
