@@ -111,6 +111,8 @@ double Milliseconds(double t0)
 } // namespace
 
 //------------------------------------------------------------------------------
+namespace
+{
 // One dataset of the input (the input itself, or one leaf of a composite input): its cache,
 // rebuilt when the dataset, its scalars or the scalar selection change.
 struct vtkBezierVolumeBlock
@@ -237,6 +239,7 @@ struct vtkBezierVolumeBlock
   bool Prepare(vtkDataSet* input, vtkDataArray* scalars, int component, const std::string& name,
     vtkObject* self);
 };
+} // namespace
 
 //------------------------------------------------------------------------------
 // The input cache (all blocks, and the faces joining them) and the per-frame cell state: depth
