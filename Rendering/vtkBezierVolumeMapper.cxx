@@ -160,27 +160,35 @@ struct vtkBezierVolumeBlock
                             : static_cast<int64_t>(this->Neighbours[6 * c + f]);
   }
 
-  /// Corner v (VTK hexahedron order) of local cell c.
-  glm::dvec3 Corner(vtkIdType c, int v) const
+  /// The 8 corners (VTK hexahedron order) of local cell c.
+  void Corners(vtkIdType c, glm::dvec3 corner[8]) const
   {
     if (this->Structured)
     {
-      const int i =
-        static_cast<int>(c % this->Cells[0]) + ((v == 1 || v == 2 || v == 5 || v == 6) ? 1 : 0);
-      const int j = static_cast<int>((c / this->Cells[0]) % this->Cells[1]) +
-        ((v == 2 || v == 3 || v == 6 || v == 7) ? 1 : 0);
-      const int k =
-        static_cast<int>(c / (static_cast<vtkIdType>(this->Cells[0]) * this->Cells[1])) +
-        (v >= 4 ? 1 : 0);
-      return glm::dvec3(this->Nodes.NodeValue(i, j, k, 0), this->Nodes.NodeValue(i, j, k, 1),
-        this->Nodes.NodeValue(i, j, k, 2));
+      const int ci = static_cast<int>(c % this->Cells[0]);
+      const int cj = static_cast<int>((c / this->Cells[0]) % this->Cells[1]);
+      const int ck =
+        static_cast<int>(c / (static_cast<vtkIdType>(this->Cells[0]) * this->Cells[1]));
+      for (int v = 0; v < 8; ++v)
+      {
+        const int i = ci + ((v == 1 || v == 2 || v == 5 || v == 6) ? 1 : 0);
+        const int j = cj + ((v == 2 || v == 3 || v == 6 || v == 7) ? 1 : 0);
+        const int k = ck + (v >= 4 ? 1 : 0);
+        corner[v] = glm::dvec3(this->Nodes.NodeValue(i, j, k, 0), this->Nodes.NodeValue(i, j, k, 1),
+          this->Nodes.NodeValue(i, j, k, 2));
+      }
+      return;
     }
     const vtkIdType* pts = nullptr;
     vtkIdType npts = 0;
     this->Grid->GetCellPoints(this->CellIds[c], npts, pts);
-    double x[3];
-    this->Grid->GetPoints()->GetPoint(pts[v], x);
-    return glm::dvec3(x[0], x[1], x[2]);
+    vtkPoints* points = this->Grid->GetPoints();
+    for (int v = 0; v < 8; ++v)
+    {
+      double x[3];
+      points->GetPoint(pts[v], x);
+      corner[v] = glm::dvec3(x[0], x[1], x[2]);
+    }
   }
 
   /// 64 control points (x, y, z, scalar) of local cell c. False when the cell is skipped.
@@ -666,10 +674,12 @@ void vtkBezierVolumeMapper::vtkInternals::JoinFaces()
   std::vector<OpenFace> open;
   auto add = [&](const vtkBezierVolumeBlock& b, vtkIdType local, int f)
   {
+    glm::dvec3 corner[8];
+    b.Corners(local, corner);
     std::array<glm::dvec3, 4> p;
     for (int v = 0; v < 4; ++v)
     {
-      p[v] = b.Corner(local, HexFaces[f][v]);
+      p[v] = corner[HexFaces[f][v]];
       if (!std::isfinite(p[v].x) || !std::isfinite(p[v].y) || !std::isfinite(p[v].z))
         return;
     }
@@ -738,11 +748,10 @@ void vtkBezierVolumeMapper::vtkInternals::FaceOrder(const bv::ViewPoint& view)
   const vtkIdType ncells = this->NumberOfCells();
   this->Front.assign(static_cast<size_t>(ncells), 0);
   this->Behind.assign(static_cast<size_t>(ncells), 0);
-  auto decide = [&](int64_t c, int f, int64_t m, int back, const glm::dvec3* corner)
+  // The face f of cell c (corners, centre) that it shares with m's face back.
+  auto decide =
+    [&](int64_t c, int f, int64_t m, int back, const glm::dvec3* corner, const glm::dvec3& centre)
   {
-    glm::dvec3 centre(0.0);
-    for (int v = 0; v < 8; ++v)
-      centre += corner[v] / 8.0;
     const glm::dvec3 p00 = corner[HexFaces[f][0]], p10 = corner[HexFaces[f][1]],
                      p11 = corner[HexFaces[f][2]], p01 = corner[HexFaces[f][3]];
     const glm::dvec3 along = 0.25 * (p00 + p10 + p11 + p01) - centre;
@@ -760,6 +769,13 @@ void vtkBezierVolumeMapper::vtkInternals::FaceOrder(const bv::ViewPoint& view)
       this->Front[m] |= static_cast<uint8_t>(1u << back);
     }
   };
+  auto centreOf = [](const glm::dvec3* corner)
+  {
+    glm::dvec3 centre(0.0);
+    for (int v = 0; v < 8; ++v)
+      centre += corner[v] / 8.0;
+    return centre;
+  };
   for (const auto& block : this->Blocks)
   {
     const vtkBezierVolumeBlock& b = *block;
@@ -775,19 +791,11 @@ void vtkBezierVolumeMapper::vtkInternals::FaceOrder(const bv::ViewPoint& view)
         view, this->Front.data() + b.Offset, this->Behind.data() + b.Offset);
       continue;
     }
-    vtkPoints* points = b.Grid->GetPoints();
     for (vtkIdType c = 0; c < b.NumberOfCells(); ++c)
     {
-      const vtkIdType* pts = nullptr;
-      vtkIdType npts = 0;
-      b.Grid->GetCellPoints(b.CellIds[c], npts, pts);
       glm::dvec3 corner[8];
-      for (int v = 0; v < 8; ++v)
-      {
-        double x[3];
-        points->GetPoint(pts[v], x);
-        corner[v] = glm::dvec3(x[0], x[1], x[2]);
-      }
+      b.Corners(c, corner);
+      const glm::dvec3 centre = centreOf(corner);
       for (int f = 0; f < 6; ++f)
       {
         const vtkIdType m = b.Neighbours[6 * c + f];
@@ -797,7 +805,7 @@ void vtkBezierVolumeMapper::vtkInternals::FaceOrder(const bv::ViewPoint& view)
         while (back < 6 && b.Neighbours[6 * m + back] != c)
           ++back;
         if (back < 6)
-          decide(b.Offset + c, f, b.Offset + m, back, corner);
+          decide(b.Offset + c, f, b.Offset + m, back, corner, centre);
       }
     }
   }
@@ -806,9 +814,9 @@ void vtkBezierVolumeMapper::vtkInternals::FaceOrder(const bv::ViewPoint& view)
     const int64_t c = join[0] / 6, m = join[1] / 6;
     const vtkBezierVolumeBlock& b = this->BlockOf(c);
     glm::dvec3 corner[8];
-    for (int v = 0; v < 8; ++v)
-      corner[v] = b.Corner(c - b.Offset, v);
-    decide(c, static_cast<int>(join[0] % 6), m, static_cast<int>(join[1] % 6), corner);
+    b.Corners(c - b.Offset, corner);
+    decide(
+      c, static_cast<int>(join[0] % 6), m, static_cast<int>(join[1] % 6), corner, centreOf(corner));
   }
 }
 
