@@ -4,6 +4,7 @@
 #include "vtkBezierVolumeMapper.h"
 
 #include "vtkAlgorithmOutput.h"
+#include "vtkBoundingBox.h"
 #include "vtkCallbackCommand.h"
 #include "vtkCellData.h"
 #include "vtkColorTransferFunction.h"
@@ -33,20 +34,18 @@ vtkStandardNewMacro(vtkBezierVolumeRepresentation);
 
 namespace
 {
-// Bounds of the cells that are not ghosts (what this piece draws).
-void OwnedBounds(vtkDataSet* ds, double bounds[6])
+// Adds the bounds of the cells of ds that are not ghosts (what this piece draws) to box.
+void AddOwnedBounds(vtkDataSet* ds, vtkBoundingBox& box)
 {
-  vtkMath::UninitializeBounds(bounds);
   vtkUnsignedCharArray* ghosts = ds->GetCellData()->GetGhostArray();
   if (!ghosts)
   {
     if (ds->GetNumberOfCells() > 0)
     {
-      ds->GetBounds(bounds);
+      box.AddBounds(ds->GetBounds());
     }
     return;
   }
-  bool any = false;
   double b[6];
   for (vtkIdType c = 0; c < ds->GetNumberOfCells(); ++c)
   {
@@ -56,16 +55,7 @@ void OwnedBounds(vtkDataSet* ds, double bounds[6])
       continue;
     }
     ds->GetCellBounds(c, b);
-    if (!any)
-    {
-      std::copy(b, b + 6, bounds);
-      any = true;
-    }
-    for (int a = 0; a < 3; ++a)
-    {
-      bounds[2 * a] = std::min(bounds[2 * a], b[2 * a]);
-      bounds[2 * a + 1] = std::max(bounds[2 * a + 1], b[2 * a + 1]);
-    }
+    box.AddBounds(b);
   }
 }
 
@@ -188,6 +178,8 @@ int vtkBezierVolumeRepresentation::RequestData(
       this->CachedInput = renderable;
       this->CachedInputTime = time;
     }
+    // Bounds of what this piece draws: its cells that are not ghosts, in every block.
+    vtkBoundingBox owned;
     if (auto cds = vtkCompositeDataSet::SafeDownCast(this->Cache))
     {
       vtkSmartPointer<vtkCompositeDataIterator> it;
@@ -196,25 +188,17 @@ int vtkBezierVolumeRepresentation::RequestData(
       {
         if (auto ds = vtkDataSet::SafeDownCast(it->GetCurrentDataObject()))
         {
-          double b[6];
-          OwnedBounds(ds, b);
-          if (vtkMath::AreBoundsInitialized(b))
-          {
-            for (int a = 0; a < 3; ++a)
-            {
-              const bool first = !vtkMath::AreBoundsInitialized(this->DataBounds);
-              this->DataBounds[2 * a] =
-                first ? b[2 * a] : std::min(this->DataBounds[2 * a], b[2 * a]);
-              this->DataBounds[2 * a + 1] =
-                first ? b[2 * a + 1] : std::max(this->DataBounds[2 * a + 1], b[2 * a + 1]);
-            }
-          }
+          AddOwnedBounds(ds, owned);
         }
       }
     }
     else
     {
-      OwnedBounds(vtkDataSet::SafeDownCast(this->Cache), this->DataBounds);
+      AddOwnedBounds(vtkDataSet::SafeDownCast(this->Cache), owned);
+    }
+    if (owned.IsValid())
+    {
+      owned.GetBounds(this->DataBounds);
     }
     this->DataSize = this->Cache->GetActualMemorySize();
   }
