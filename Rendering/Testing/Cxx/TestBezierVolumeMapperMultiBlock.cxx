@@ -37,20 +37,6 @@
 namespace
 {
 
-class Messages : public vtkCommand
-{
-public:
-  static Messages* New() { return new Messages; }
-  void Execute(vtkObject*, unsigned long event, void* data) override
-  {
-    const std::string text = data ? static_cast<const char*>(data) : "";
-    (event == vtkCommand::ErrorEvent ? this->Errors : this->Warnings) += text + "\n";
-  }
-  bool Error(const char* s) const { return this->Errors.find(s) != std::string::npos; }
-  bool Warning(const char* s) const { return this->Warnings.find(s) != std::string::npos; }
-  std::string Errors, Warnings;
-};
-
 // Nodes [lo, hi] (inclusive, per axis) of a structured grid, with its point data.
 vtkSmartPointer<vtkStructuredGrid> SubGrid(
   vtkStructuredGrid* grid, const int lo[3], const int hi[3])
@@ -122,18 +108,6 @@ double Alpha(vtkFloatArray* rgba)
   for (vtkIdType i = 0; i < rgba->GetNumberOfTuples(); ++i)
     sum += rgba->GetValue(4 * i + 3);
   return sum;
-}
-
-vtkSmartPointer<vtkBezierVolumeMapper> Mapper(vtkDataObject* input, Messages* messages = nullptr)
-{
-  auto mapper = vtkSmartPointer<vtkBezierVolumeMapper>::New();
-  mapper->SetInputDataObject(input);
-  if (messages)
-  {
-    mapper->AddObserver(vtkCommand::ErrorEvent, messages);
-    mapper->AddObserver(vtkCommand::WarningEvent, messages);
-  }
-  return mapper;
 }
 
 void TestThreeBlocks(View& view, vtkStructuredGrid* whole)

@@ -47,21 +47,6 @@
 namespace
 {
 
-class Messages : public vtkCommand
-{
-public:
-  static Messages* New() { return new Messages; }
-  void Execute(vtkObject*, unsigned long event, void* data) override
-  {
-    const std::string text = data ? static_cast<const char*>(data) : "";
-    (event == vtkCommand::ErrorEvent ? this->Errors : this->Warnings) += text + "\n";
-  }
-  bool Error(const char* s) const { return this->Errors.find(s) != std::string::npos; }
-  bool Warning(const char* s) const { return this->Warnings.find(s) != std::string::npos; }
-  void Clear() { this->Errors.clear(), this->Warnings.clear(); }
-  std::string Errors, Warnings;
-};
-
 const double Nan = std::numeric_limits<double>::quiet_NaN();
 const double Inf = std::numeric_limits<double>::infinity();
 
@@ -125,15 +110,6 @@ double Render(vtkBezierVolumeMapper* mapper, vtkCamera* camera, int size, bool& 
   if (out)
     out->DeepCopy(rgba);
   return sum;
-}
-
-vtkSmartPointer<vtkBezierVolumeMapper> Mapper(vtkDataObject* input, Messages* messages)
-{
-  auto mapper = vtkSmartPointer<vtkBezierVolumeMapper>::New();
-  mapper->SetInputDataObject(input);
-  mapper->AddObserver(vtkCommand::ErrorEvent, messages);
-  mapper->AddObserver(vtkCommand::WarningEvent, messages);
-  return mapper;
 }
 
 void TestNonFinite()

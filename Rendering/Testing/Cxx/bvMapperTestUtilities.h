@@ -3,7 +3,9 @@
 #ifndef bvMapperTestUtilities_h
 #define bvMapperTestUtilities_h
 
+#include "vtkBezierVolumeMapper.h"
 #include "vtkColorTransferFunction.h"
+#include "vtkCommand.h"
 #include "vtkFloatArray.h"
 #include "vtkNew.h"
 #include "vtkPiecewiseFunction.h"
@@ -13,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 /// The paper's hue ramp (blue low -> red high) and a linear opacity ramp over [lo, hi].
 inline vtkSmartPointer<vtkVolumeProperty> HueRampProperty(
@@ -32,6 +35,37 @@ inline vtkSmartPointer<vtkVolumeProperty> HueRampProperty(
   property->SetScalarOpacityUnitDistance(unitDistance);
   property->SetInterpolationTypeToLinear();
   return property;
+}
+
+/// Collects the error and warning messages of the objects it observes.
+class Messages : public vtkCommand
+{
+public:
+  static Messages* New() { return new Messages; }
+  void Execute(vtkObject*, unsigned long event, void* data) override
+  {
+    const std::string text = data ? static_cast<const char*>(data) : "";
+    (event == vtkCommand::ErrorEvent ? this->Errors : this->Warnings) += text + "\n";
+  }
+  bool Error(const char* s) const { return this->Errors.find(s) != std::string::npos; }
+  bool Warning(const char* s) const { return this->Warnings.find(s) != std::string::npos; }
+  void Clear() { this->Errors.clear(), this->Warnings.clear(); }
+  std::string Errors, Warnings;
+};
+
+/// A mapper of input; its errors and warnings go to messages if given (and are then not
+/// printed).
+inline vtkSmartPointer<vtkBezierVolumeMapper> Mapper(
+  vtkDataObject* input, Messages* messages = nullptr)
+{
+  auto mapper = vtkSmartPointer<vtkBezierVolumeMapper>::New();
+  mapper->SetInputDataObject(input);
+  if (messages)
+  {
+    mapper->AddObserver(vtkCommand::ErrorEvent, messages);
+    mapper->AddObserver(vtkCommand::WarningEvent, messages);
+  }
+  return mapper;
 }
 
 /// Failed checks of this test process.
