@@ -29,12 +29,19 @@ for name, value in (("BezierInterpolation", "Tricubic"), ("OpacityMode", "Physic
                     ("SortMode", "Topological"), ("StepScale", 1.0), ("Tension", 1.0)):
     assert display.GetPropertyValue(name) == value, (name, display.GetPropertyValue(name))
 pvs.SaveScreenshot(output, view, ImageResolution=[400, 400])
-ok = True
-if ranks > 1 and case in ("warped", "torus"):
+
+
+def local_mapper(view):
+    """This process's vtkBezierVolumeMapper of the view, with its statistics of the last render."""
     import bezier_volume  # noqa: F401  (so the local mapper is seen with its own methods)
     volumes = view.GetClientSideObject().GetRenderer().GetVolumes()
     volumes.InitTraversal()
-    mapper = volumes.GetNextVolume().GetMapper()
+    return volumes.GetNextVolume().GetMapper()
+
+
+ok = True
+if ranks > 1 and case in ("warped", "torus"):
+    mapper = local_mapper(view)
     dims = data.Dimensions  # the built-in grids (MPI runs use them): cells of the whole grid
     total = (dims[0] - 1) * (dims[1] - 1) * (dims[2] - 1)
     mine = mapper.GetNumberOfCellsRendered()
@@ -45,10 +52,7 @@ if ranks > 1 and case in ("warped", "torus"):
         print("FAIL: rank %d did not render just its own piece" % rank)
         ok = False
 if case in ("warped-blocks", "warped-d3", "warped-pvts"):
-    import bezier_volume  # noqa: F401,F811
-    volumes = view.GetClientSideObject().GetRenderer().GetVolumes()
-    volumes.InitTraversal()
-    mapper = volumes.GetNextVolume().GetMapper()
+    mapper = local_mapper(view)
     drawn = mapper.GetNumberOfCellsRendered() + mapper.GetNumberOfCellsCulled()
     joined = mapper.GetNumberOfJoinedFaces()
     skipped = mapper.GetNumberOfCellsSkipped()
