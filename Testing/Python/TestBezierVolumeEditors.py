@@ -1,5 +1,5 @@
 """ParaView's colour-map and opacity editors, Scalar Opacity Unit Distance, vector components,
-LOD and progress all drive the Bezier Volume representation."""
+the colour legend, LOD and progress all drive the Bezier Volume representation."""
 import sys
 
 from bv_scenes import setup_scene
@@ -67,6 +67,14 @@ pvs.ColorBy(display, ("POINTS", "Velocity", "Magnitude"))
 image()
 if m.GetVectorMode() != m.MAGNITUDE:
     failures.append("vector magnitude")
+# The colour legend of the colour map the representation uses appears over the volume.
+before = image()
+display.SetScalarBarVisibility(view, True)
+bar = pvs.GetScalarBar(pvs.GetColorTransferFunction("Velocity"), view)
+if not (display.IsScalarBarVisible(view) and bar.Visibility == 1):
+    failures.append("colour legend not shown")
+changed("colour legend", before, image())
+display.SetScalarBarVisibility(view, False)
 # LOD: interactive renders use the interactive image sample distance, still renders not.
 view.LODThreshold = 0.0
 display.LODImageSampleDistance = 3.0
