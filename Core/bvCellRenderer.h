@@ -16,7 +16,10 @@
  * - step counts per axis from the projected length of the control polygons (an upper bound on
  *   the curves' screen length by the convex hull) times the step scale; the sheet count also
  *   follows the data's variation across the sheets, so a cell seen along w keeps its depth
- *   resolution;
+ *   resolution; the counts are capped at MaxSteps across the part of the cell within the
+ *   image: a cell larger than the image gets proportionally more steps within its faces and
+ *   sheets, tessellated in tiles of which only those over the rectangle are computed, so the
+ *   density on screen survives any zoom and the work is bounded by the pixels covered;
  * - each sheet is a mesh of micro-quads between its forward-difference vertices, scan-converted
  *   with the pixel-centre rule (bvRasterizer.h): one hit per pixel per sheet, no seams; a
  *   per-pixel stamp keeps a folded sheet from compositing a pixel twice (the paper's redundancy
@@ -123,7 +126,7 @@ struct RenderSettings
   double UnitDistance = 1.0; ///< ScalarOpacityUnitDistance (Physical)
   double StepScale = 1.0;    ///< steps per pixel of projected control polygon; > 0
   double Thickness = 1.0;    ///< PerLayer: N of the non-linear transfer function, 1 = eq. 8
-  int MaxSteps = 256;        ///< per axis and cell
+  int MaxSteps = 256;        ///< per axis, across the part of a cell within the image
   /// Sheets per cell at least this many times the data's relative variation across them.
   double SheetsPerDataRange = 32.0;
 };
@@ -202,6 +205,12 @@ struct Frame
   double ScreenX(double xc, double wc) const { return (xc / wc * 0.5 + 0.5) * this->Width; }
   double ScreenY(double yc, double wc) const { return (yc / wc * 0.5 + 0.5) * this->Height; }
   PixelRect Bounds() const { return PixelRect{ 0, 0, this->Width, this->Height }; }
+  /// The image's diagonal in pixels.
+  double Diagonal() const
+  {
+    return std::sqrt(static_cast<double>(this->Width) * this->Width +
+      static_cast<double>(this->Height) * this->Height);
+  }
 };
 
 /**
@@ -287,11 +296,19 @@ public:
     const int maxSteps = allInFront ? std::max(settings.MaxSteps, 1)
                                     : std::min(std::max(settings.MaxSteps, 1),
                                         std::max(8, std::max(frame.Width, frame.Height) / 2));
-    auto steps = [&](double n) { return StepCount(n, maxSteps, allInFront); };
-    const int nu = steps(screenLen[0] * scale), nv = steps(screenLen[1] * scale);
+    // A cell larger than the image gets proportionally more steps within its sheets (StepCap),
+    // so that the part within the image keeps its density however far the camera zooms in; it
+    // is then rendered in tiles of the lattice, of which only those over rect are computed
+    // (TiledSheets). The sheets a ray crosses do not grow with the zoom: they stay capped.
+    const double diag = frame.Diagonal();
+    auto steps = [&](double n, double len)
+    { return StepCount(n, allInFront ? StepCap(len, diag, maxSteps) : maxSteps, allInFront); };
+    const int nu = steps(screenLen[0] * scale, screenLen[0]);
+    const int nv = steps(screenLen[1] * scale, screenLen[1]);
     const double range = tf.GetRangeMax() - tf.GetRangeMin();
-    const int nw = std::max(
-      steps(screenLen[2] * scale), steps(scale * settings.SheetsPerDataRange * dataVar / range));
+    const int nw = std::max(StepCount(screenLen[2] * scale, maxSteps, allInFront),
+      StepCount(scale * settings.SheetsPerDataRange * dataVar / range, maxSteps, allInFront));
+    const bool tiled = nu > maxSteps || nv > maxSteps;
 
     // 5. Per-pixel state of this cell over its box.
     const int bw = box.X1 - box.X0, bh = box.Y1 - box.Y0;
@@ -309,9 +326,7 @@ public:
     // tessellated identically by both (FaceMesh), so the exit of one is the entry of the next.
     for (int face = 0; face < 6; ++face)
     {
-      int fn[2];
-      this->FaceMesh(frame, oc, face / 2, (face % 2) * 3, scale, maxSteps, allInFront, fn);
-      RasterizeMesh(this->Mesh.data(), fn[0], fn[1], box,
+      this->RenderFace(frame, oc, face / 2, (face % 2) * 3, scale, maxSteps, allInFront, box,
         [&](int x, int y, float d, float s, float wp)
         {
           const size_t l = local(x, y);
@@ -364,65 +379,74 @@ public:
       }
       this->Prev[l] = b;
     };
-    double fc[64 * 5];
-    for (int i = 0; i < 64; ++i)
-      for (int ch = 0; ch < 5; ++ch)
-        fc[5 * i + ch] = oc[NC * i + ch];
-    this->FD.Setup(fc, 5, nu, nv, nw);
-    const size_t sheetVerts = static_cast<size_t>(nu + 1) * (nv + 1);
-    this->Sheet.resize(sheetVerts * 5);
-    this->Mesh.resize(sheetVerts);
-    for (int r = 0; r < nw; ++r)
+    // The hits of sheet r at the pixels.
+    auto sheetFragment = [&](int r)
     {
-      this->FD.NextSheet(this->Sheet.data());
-      if (r == 0)
-        continue; // the front face
-      stats.Samples += static_cast<long long>(sheetVerts);
-      const float wp = static_cast<float>(r) / nw;
-      for (size_t i = 0; i < sheetVerts; ++i)
-        this->Project(frame, &this->Sheet[i * 5], wp, this->Mesh[i]);
-      RasterizeMesh(this->Mesh.data(), nu, nv, box,
-        [&](int x, int y, float d, float s, float wq)
+      return [&, r](int x, int y, float d, float s, float wq)
+      {
+        const size_t l = local(x, y);
+        if (this->Stamp[l] == r)
         {
-          const size_t l = local(x, y);
-          if (this->Stamp[l] == r)
+          ++stats.Redundant;
+          return;
+        }
+        this->Stamp[l] = r;
+        const Hit hit{ d, s, wq };
+        uint8_t& faces = this->FaceHitCount[l];
+        Hit& exit = this->Exit[l];
+        Hit& prev = this->Prev[l];
+        if (faces == 1 || faces == OpenExit)
+        {
+          // One face hit only: the other lies in a sliver between two faces of this cell that
+          // tessellate their shared edge differently. The sheets stand in for the missing
+          // face: the nearest sheet hit in front of the face hit as the entry, or the hits
+          // behind it extending the path (the last one as the exit).
+          if (faces == 1 && d < exit.D)
           {
-            ++stats.Redundant;
-            return;
+            faces = 2;
+            this->Entry[l] = prev = hit;
           }
-          this->Stamp[l] = r;
-          const Hit hit{ d, s, wq };
-          uint8_t& faces = this->FaceHitCount[l];
-          Hit& exit = this->Exit[l];
-          Hit& prev = this->Prev[l];
-          if (faces == 1 || faces == OpenExit)
+          else if (d > exit.D)
           {
-            // One face hit only: the other lies in a sliver between two faces of this cell that
-            // tessellate their shared edge differently. The sheets stand in for the missing
-            // face: the nearest sheet hit in front of the face hit as the entry, or the hits
-            // behind it extending the path (the last one as the exit).
-            if (faces == 1 && d < exit.D)
-            {
-              faces = 2;
-              this->Entry[l] = prev = hit;
-            }
-            else if (d > exit.D)
-            {
-              if (std::isnan(prev.D))
-                prev = this->Entry[l];
-              faces = OpenExit;
-              exit = hit;
-              composite(l, x, y, prev, hit);
-            }
-            return;
-          }
-          if (!(exit.D > this->Entry[l].D))
-            return; // outside the cell's faces (a sliver of the tessellation)
-          if (std::isnan(prev.D))
-            prev = this->Entry[l];
-          if (d > prev.D && d < exit.D)
+            if (std::isnan(prev.D))
+              prev = this->Entry[l];
+            faces = OpenExit;
+            exit = hit;
             composite(l, x, y, prev, hit);
-        });
+          }
+          return;
+        }
+        if (!(exit.D > this->Entry[l].D))
+          return; // outside the cell's faces (a sliver of the tessellation)
+        if (std::isnan(prev.D))
+          prev = this->Entry[l];
+        if (d > prev.D && d < exit.D)
+          composite(l, x, y, prev, hit);
+      };
+    };
+    if (tiled)
+      this->TiledSheets(frame, oc, nu, nv, nw, box, stats, sheetFragment);
+    else
+    {
+      double fc[64 * 5];
+      for (int i = 0; i < 64; ++i)
+        for (int ch = 0; ch < 5; ++ch)
+          fc[5 * i + ch] = oc[NC * i + ch];
+      this->FD.Setup(fc, 5, nu, nv, nw);
+      const size_t sheetVerts = static_cast<size_t>(nu + 1) * (nv + 1);
+      this->Sheet.resize(sheetVerts * 5);
+      this->Mesh.resize(sheetVerts);
+      for (int r = 0; r < nw; ++r)
+      {
+        this->FD.NextSheet(this->Sheet.data());
+        if (r == 0)
+          continue; // the front face
+        stats.Samples += static_cast<long long>(sheetVerts);
+        const float wp = static_cast<float>(r) / nw;
+        for (size_t i = 0; i < sheetVerts; ++i)
+          this->Project(frame, &this->Sheet[i * 5], wp, this->Mesh[i]);
+        RasterizeMesh(this->Mesh.data(), nu, nv, box, sheetFragment(r));
+      }
     }
     // 8. The last segment of every pixel: to the exit.
     for (int y = box.Y0; y < box.Y1; ++y)
@@ -595,14 +619,86 @@ private:
     return true;
   }
 
-  /// Cubic Bernstein weights at t = i / n, i = 0..n: out[4 i + k].
-  static void Basis(int n, std::vector<double>& out)
+  /// Cubic Bernstein weights at t = i / n, i = i0..i1: out[4 (i - i0) + k].
+  static void Basis(int n, int i0, int i1, std::vector<double>& out)
   {
-    out.resize(4 * static_cast<size_t>(n + 1));
+    out.resize(4 * static_cast<size_t>(i1 - i0 + 1));
     double derivative[4];
-    for (int i = 0; i <= n; ++i)
-      CubicBasis(static_cast<double>(i) / n, &out[4 * static_cast<size_t>(i)], derivative);
+    for (int i = i0; i <= i1; ++i)
+      CubicBasis(static_cast<double>(i) / n, &out[4 * static_cast<size_t>(i - i0)], derivative);
   }
+
+  /// Lattice steps along a direction at most, for a cell that covers all of the image.
+  static constexpr int MaxLatticeSteps = 1 << 15;
+  /// Steps per direction of a tile of a cell larger than the image.
+  static constexpr int TileSteps = 16;
+
+  /**
+   * The cap on the steps along a direction of projected length len (pixels) in an image of
+   * diagonal diag: maxSteps for what fits in the image, proportionally more beyond (at most
+   * MaxLatticeSteps), so that the part within the image keeps up to maxSteps.
+   */
+  static int StepCap(double len, double diag, int maxSteps)
+  {
+    if (!(len > diag) || !(diag > 0.0))
+      return maxSteps;
+    const double cap = std::ceil(maxSteps * (len / diag));
+    return cap < MaxLatticeSteps ? std::max(static_cast<int>(cap), maxSteps)
+                                 : std::max(MaxLatticeSteps, maxSteps);
+  }
+
+  /// Bezier control points of the piece [t0, t1] of the cubic p, by two de Casteljau splits.
+  static void CubicPiece(const double p[4], double t0, double t1, double out[4])
+  {
+    auto split = [](const double* a, double t, double* lo, double* hi)
+    {
+      const double a01 = a[0] + t * (a[1] - a[0]), a12 = a[1] + t * (a[2] - a[1]),
+                   a23 = a[2] + t * (a[3] - a[2]);
+      const double a012 = a01 + t * (a12 - a01), a123 = a12 + t * (a23 - a12);
+      const double m = a012 + t * (a123 - a012);
+      const double l[4] = { a[0], a01, a012, m }, h[4] = { m, a123, a23, a[3] };
+      for (int i = 0; i < 4; ++i)
+      {
+        lo[i] = l[i];
+        hi[i] = h[i];
+      }
+    };
+    double lower[4], upper[4];
+    split(p, t1, lower, upper); // [0, t1]
+    if (t0 > 0.0 && t1 > 0.0)
+      split(lower, t0 / t1, upper, out); // its [t0 / t1, 1]
+    else
+      std::copy(lower, lower + 4, out);
+  }
+
+  /**
+   * False when no pixel centre of box can be covered by a bicubic patch of 16 control
+   * points (clip x, y, w) in front of the viewer: their screen hull lies outside box, by a
+   * pixel's margin against rounding. True whenever a point is not in front.
+   */
+  static bool PieceMayCover(const Frame& frame, const double (*pts)[3], const PixelRect& box)
+  {
+    double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
+    for (int i = 0; i < 16; ++i)
+    {
+      if (!(pts[i][2] > 0.0))
+        return true;
+      const double sx = frame.ScreenX(pts[i][0], pts[i][2]);
+      const double sy = frame.ScreenY(pts[i][1], pts[i][2]);
+      x0 = std::min(x0, sx);
+      x1 = std::max(x1, sx);
+      y0 = std::min(y0, sy);
+      y1 = std::max(y1, sy);
+    }
+    return x1 >= box.X0 - 1.0 && x0 <= box.X1 + 1.0 && y1 >= box.Y0 - 1.0 && y0 <= box.Y1 + 1.0;
+  }
+
+  /// A piece of a patch's lattice: vertices [I0, I1] x [J0, J1].
+  struct Tile
+  {
+    int I0, I1, J0, J1;
+  };
+  std::vector<Tile> TileStack;
 
   /// Screen distance in pixels between two control points (screen x, y in channels 6-7).
   static double ScreenDistance(const double* a, const double* b)
@@ -621,15 +717,18 @@ private:
   }
 
   /**
-   * Tessellates face (axis, index 0 or 3) of the oriented solid oc into this->Mesh, fn = its
-   * step counts. The face's 16 control points are first put into a canonical order (of the 8
+   * Tessellates face (axis, index 0 or 3) of the oriented solid oc and scan-converts it within
+   * box. The face's 16 control points are first put into a canonical order (of the 8
    * symmetries of the 4 x 4 net, the one whose first corner is lexicographically smallest in
    * clip space, then whose second corner precedes its third), and the step counts come from
    * the face alone: two cells sharing the face, whatever their orientation, produce the same
-   * vertices and triangles bit for bit.
+   * vertices and triangles bit for bit. A face of more than TileSteps steps along a direction
+   * (in front of the near plane) is tessellated in tiles of the same lattice, and tiles whose
+   * piece of the face lies outside box (by its control points' convex hull) are skipped.
    */
-  void FaceMesh(const Frame& frame, const double* oc, int axis, int index, double scale,
-    int maxSteps, bool allInFront, int fn[2])
+  template <typename Fragment>
+  void RenderFace(const Frame& frame, const double* oc, int axis, int index, double scale,
+    int maxSteps, bool allInFront, const PixelRect& box, Fragment&& fragment)
   {
     // Face net f(a, b), a, b in 0..3, as indices into oc.
     int net[16];
@@ -699,36 +798,141 @@ private:
           }
           len[dir] = std::max(len[dir], s);
         }
+    int fn[2];
+    const double diag = frame.Diagonal();
     for (int dir = 0; dir < 2; ++dir)
-    {
-      fn[dir] = StepCount(len[dir] * scale, maxSteps, allInFront);
-      Basis(fn[dir], this->Bases[dir]);
-    }
-    this->Mesh.resize(static_cast<size_t>(fn[0] + 1) * (fn[1] + 1));
-    // Factorised by direction: the four curves of the row q first, then a point on them (the
-    // same arithmetic in both cells of a shared face, whose canonical net is the same).
+      fn[dir] = StepCount(
+        len[dir] * scale, allInFront ? StepCap(len[dir], diag, maxSteps) : maxSteps, allInFront);
     double cnet[16][NF];
     for (int i = 0; i < 16; ++i)
       for (int ch = 0; ch < NF; ++ch)
         cnet[i][ch] = oc[NC * best[i] + ch];
-    for (int q = 0; q <= fn[1]; ++q)
+    if (!allInFront || (fn[0] <= TileSteps && fn[1] <= TileSteps))
+      this->FaceTile(frame, cnet, fn, 0, fn[0], 0, fn[1], box, fragment);
+    else
+      this->TiledPatch(frame, cnet, fn, box, fragment);
+  }
+
+  /**
+   * Scan-converts the bicubic patch net (its lattice fn larger than a tile, in front of the
+   * viewer) in tiles of at most TileSteps steps per direction, halving the lattice until they
+   * are; pieces of the patch whose control points' hull lies outside box are dropped on the
+   * way. A vertex is evaluated from the whole net as in an untiled patch (FaceTile), so tiles
+   * meet without cracks and a face shared by two cells stays identical in both. Work is
+   * bounded by the tiles over box, not by the patch's size on screen. Returns the vertices
+   * evaluated.
+   */
+  template <typename Fragment>
+  long long TiledPatch(const Frame& frame, const double (*net)[NF], const int fn[2],
+    const PixelRect& box, Fragment&& fragment)
+  {
+    long long vertices = 0;
+    this->TileStack.assign(1, Tile{ 0, fn[0], 0, fn[1] });
+    while (!this->TileStack.empty())
+    {
+      const Tile t = this->TileStack.back();
+      this->TileStack.pop_back();
+      double piece[16][3];
+      const double t0[2] = { static_cast<double>(t.I0) / fn[0], static_cast<double>(t.J0) / fn[1] };
+      const double t1[2] = { static_cast<double>(t.I1) / fn[0], static_cast<double>(t.J1) / fn[1] };
+      for (int b = 0; b < 4; ++b)
+        for (int ch = 0; ch < 3; ++ch)
+        {
+          const double c[4] = { net[4 * b][ch], net[4 * b + 1][ch], net[4 * b + 2][ch],
+            net[4 * b + 3][ch] };
+          double o[4];
+          CubicPiece(c, t0[0], t1[0], o);
+          for (int a = 0; a < 4; ++a)
+            piece[a + 4 * b][ch] = o[a];
+        }
+      for (int a = 0; a < 4; ++a)
+        for (int ch = 0; ch < 3; ++ch)
+        {
+          const double c[4] = { piece[a][ch], piece[a + 4][ch], piece[a + 8][ch],
+            piece[a + 12][ch] };
+          double o[4];
+          CubicPiece(c, t0[1], t1[1], o);
+          for (int b = 0; b < 4; ++b)
+            piece[a + 4 * b][ch] = o[b];
+        }
+      if (!PieceMayCover(frame, piece, box))
+        continue;
+      if (t.I1 - t.I0 <= TileSteps && t.J1 - t.J0 <= TileSteps)
+      {
+        this->FaceTile(frame, net, fn, t.I0, t.I1, t.J0, t.J1, box, fragment);
+        vertices += static_cast<long long>(this->Mesh.size());
+        continue;
+      }
+      const int im = t.I1 - t.I0 > TileSteps ? (t.I0 + t.I1) / 2 : t.I1;
+      const int jm = t.J1 - t.J0 > TileSteps ? (t.J0 + t.J1) / 2 : t.J1;
+      for (int hj = 0; hj < (jm < t.J1 ? 2 : 1); ++hj)
+        for (int hi = 0; hi < (im < t.I1 ? 2 : 1); ++hi)
+          this->TileStack.push_back(
+            Tile{ hi ? im : t.I0, hi ? t.I1 : im, hj ? jm : t.J0, hj ? t.J1 : jm });
+    }
+    return vertices;
+  }
+
+  /**
+   * The vertices p in [p0, p1], q in [q0, q1] of the face lattice fn over the canonical net,
+   * scan-converted within box. Factorised by direction: the four curves of the row q first,
+   * then a point on them (the same arithmetic in both cells of a shared face, whose canonical
+   * net is the same, and in every tile).
+   */
+  template <typename Fragment>
+  void FaceTile(const Frame& frame, const double (*cnet)[NF], const int fn[2], int p0, int p1,
+    int q0, int q1, const PixelRect& box, Fragment&& fragment)
+  {
+    Basis(fn[0], p0, p1, this->Bases[0]);
+    Basis(fn[1], q0, q1, this->Bases[1]);
+    const int np = p1 - p0 + 1;
+    this->Mesh.resize(static_cast<size_t>(np) * (q1 - q0 + 1));
+    for (int q = q0; q <= q1; ++q)
     {
       double row[4][NF];
-      const double* wb = &this->Bases[1][4 * static_cast<size_t>(q)];
+      const double* wb = &this->Bases[1][4 * static_cast<size_t>(q - q0)];
       for (int a = 0; a < 4; ++a)
         for (int ch = 0; ch < NF; ++ch)
           row[a][ch] = wb[0] * cnet[a][ch] + wb[1] * cnet[a + 4][ch] + wb[2] * cnet[a + 8][ch] +
             wb[3] * cnet[a + 12][ch];
-      for (int p = 0; p <= fn[0]; ++p)
+      for (int p = p0; p <= p1; ++p)
       {
-        const double* wa = &this->Bases[0][4 * static_cast<size_t>(p)];
+        const double* wa = &this->Bases[0][4 * static_cast<size_t>(p - p0)];
         double val[NF];
         for (int ch = 0; ch < NF; ++ch)
           val[ch] =
             wa[0] * row[0][ch] + wa[1] * row[1][ch] + wa[2] * row[2][ch] + wa[3] * row[3][ch];
         this->Project(frame, val, static_cast<float>(val[5]),
-          this->Mesh[static_cast<size_t>(q) * (fn[0] + 1) + p]);
+          this->Mesh[static_cast<size_t>(q - q0) * np + (p - p0)]);
       }
+    }
+    RasterizeMesh(this->Mesh.data(), p1 - p0, q1 - q0, box, fragment);
+  }
+
+  /**
+   * The interior sheets 1 .. nw - 1, front to back, of a cell whose sheets are larger than
+   * the forward differences take at once (a cell larger than the image): each sheet's bicubic
+   * patch (the cell's w curves at r / nw) is scan-converted in tiles (TiledPatch), only those
+   * over box.
+   */
+  template <typename SheetFragment>
+  void TiledSheets(const Frame& frame, const double* oc, int nu, int nv, int nw,
+    const PixelRect& box, RenderStatistics& stats, SheetFragment&& sheetFragment)
+  {
+    const int n[2] = { nu, nv };
+    for (int r = 1; r < nw; ++r)
+    {
+      double wb[4], derivative[4];
+      CubicBasis(static_cast<double>(r) / nw, wb, derivative);
+      double sheet[16][NF];
+      for (int i = 0; i < 16; ++i)
+      {
+        for (int ch = 0; ch < 5; ++ch)
+          sheet[i][ch] = wb[0] * oc[NC * i + ch] + wb[1] * oc[NC * (i + 16) + ch] +
+            wb[2] * oc[NC * (i + 32) + ch] + wb[3] * oc[NC * (i + 48) + ch];
+        sheet[i][5] = static_cast<double>(r) / nw;
+      }
+      stats.Samples += this->TiledPatch(frame, sheet, n, box, sheetFragment(r));
     }
   }
 

@@ -153,8 +153,12 @@ public:
 
   ///@{
   /**
-   * Steps per axis and cell at most, in [1, 1024], default 256 (bounds the work of cells that
-   * cover much of the screen).
+   * Steps per axis across the part of a cell within the image at most, in [1, 1024], default
+   * 256 (bounds the work of cells that cover much of the screen). A cell larger than the image
+   * (extreme zoom) gets proportionally more steps within its sheets, so that the part on
+   * screen keeps this density, and is tessellated in tiles of which only those over the image
+   * are computed; its sheets stay at most this many. The work per cell is then bounded by the
+   * pixels it covers, not by its size on screen.
    */
   vtkSetClampMacro(MaximumStepsPerAxis, int, 1, 1024);
   vtkGetMacro(MaximumStepsPerAxis, int);

@@ -4,6 +4,9 @@
 // - a homogeneous slab of physical thickness L, meshed with strongly non-uniform warped cells,
 //   composites in Physical mode to 1 - (1 - a)^(ds/u) at every covered pixel within 1%, ds the
 //   path length of the pixel's ray through the slab (parallel and perspective);
+// - so it does at extreme zoom (view angles of 0.05 and 0.0005 degrees: every cell thousands of
+//   pixels wide, rendered in tiles over the image), with the work per cell bounded by the
+//   pixels it covers;
 // - opaque depth in the middle of the slab cuts the path there;
 // - a single cell in PerLayer mode composites to alpha_voxel, with the thickness N to
 //   1 - (1 - a)^(1/N); None composites its segments at the raw opacity;
@@ -34,10 +37,10 @@ double Node(int i, int j, int k, int ch)
 }
 
 // World (x, y) of pixel (px, py)'s ray at height z.
-glm::dvec2 RayAt(bool parallel, int size, int px, int py, double z)
+glm::dvec2 RayAt(bool parallel, int size, int px, int py, double z, double fovy = Fovy)
 {
   const double nx = 2.0 * (px + 0.5) / size - 1.0, ny = 2.0 * (py + 0.5) / size - 1.0;
-  const double half = parallel ? 0.6 : (EyeZ - z) * std::tan(glm::radians(Fovy) / 2);
+  const double half = parallel ? 0.6 : (EyeZ - z) * std::tan(glm::radians(fovy) / 2);
   return glm::dvec2(0.5 + nx * half, 0.5 + ny * half);
 }
 
@@ -76,11 +79,12 @@ void RenderSlabCells(bv::CellRenderer& renderer, NodeFn&& node, const bv::Transf
 }
 
 void RenderSlab(bv::OpacityMode mode, bv::Frame& frame, bv::RenderStatistics& stats,
-  double alpha = Alpha, double unitDistance = UnitDistance)
+  double alpha = Alpha, double unitDistance = UnitDistance, int maxSteps = 256)
 {
   bv::RenderSettings settings;
   settings.Opacity = mode;
   settings.UnitDistance = unitDistance;
+  settings.MaxSteps = maxSteps;
   bv::CellRenderer renderer;
   RenderSlabCells(renderer, Node, Constant(alpha), settings, frame, stats);
 }
@@ -119,26 +123,26 @@ void TestRasterizerWatertight()
   BV_CHECK(holes == 0, "%d interior pixels not covered", holes);
 }
 
-void TestPhysicalSlab(bool parallel, bool opaqueMiddle)
+void TestPhysicalSlab(bool parallel, bool opaqueMiddle, double fovy = Fovy, int maxSteps = 256)
 {
-  const int size = 96;
+  const int size = fovy < 1.0 ? 64 : 96;
   bv::Frame frame;
-  SetupTopCamera(frame, size, parallel);
+  SetupTopCamera(frame, size, parallel, fovy);
   // Opaque geometry at height z = L / 2: view depth EyeZ - L / 2 along the axis.
   const double cut = L / 2;
   if (opaqueMiddle)
     for (auto& d : frame.OpaqueDepth)
       d = float(EyeZ - cut);
   bv::RenderStatistics stats;
-  RenderSlab(bv::OpacityMode::Physical, frame, stats);
+  RenderSlab(bv::OpacityMode::Physical, frame, stats, Alpha, UnitDistance, maxSteps);
   int covered = 0, bad = 0;
   double worst = 0.0;
   for (int y = 0; y < size; ++y)
     for (int x = 0; x < size; ++x)
     {
       // Pixels whose ray stays well inside the slab's footprint (the warped walls excluded).
-      const glm::dvec2 top = RayAt(parallel, size, x, y, L),
-                       bottom = RayAt(parallel, size, x, y, 0);
+      const glm::dvec2 top = RayAt(parallel, size, x, y, L, fovy),
+                       bottom = RayAt(parallel, size, x, y, 0, fovy);
       if (std::min({ top.x, top.y, bottom.x, bottom.y }) < 0.1 ||
         std::max({ top.x, top.y, bottom.x, bottom.y }) > 0.9)
         continue;
@@ -152,6 +156,17 @@ void TestPhysicalSlab(bool parallel, bool opaqueMiddle)
       bad += err > 0.01 ? 1 : 0;
     }
   BV_CHECK(covered > 1000, "covered pixels %d", covered);
+  if (fovy < 1.0)
+  {
+    // Extreme zoom, each cell thousands of pixels wide: the work per cell is bounded by the
+    // pixels it covers (each of at most maxSteps sheets evaluated over the image, not over the
+    // cell: maxSteps^3 samples per cell would be 16.7 M at 256).
+    const double bound = 2.0 * stats.Cells * double(maxSteps) * size * size;
+    BV_CHECK(double(stats.Samples) <= bound, "zoom %g: %lld samples in %lld cells", fovy,
+      stats.Samples, stats.Cells);
+    std::printf("slab zoomed (view angle %g, %d steps at most): %lld samples in %lld cells\n", fovy,
+      maxSteps, stats.Samples, stats.Cells);
+  }
   BV_CHECK(bad == 0, "%s%s: %d of %d pixels off 1 - (1 - a)^(ds/u) by more than 1%% (worst %.4f)",
     parallel ? "parallel" : "perspective", opaqueMiddle ? " cut" : "", bad, covered, worst);
   BV_CHECK(worst < 0.01, "worst relative error %.5f", worst);
@@ -324,6 +339,9 @@ int main()
   for (bool parallel : { true, false })
     for (bool cut : { false, true })
       TestPhysicalSlab(parallel, cut);
+  for (int maxSteps : { 256, 16 })
+    for (double fovy : { 0.05, 0.0005 })
+      TestPhysicalSlab(false, false, fovy, maxSteps);
   TestSingleCell();
   return BV_TEST_RESULT();
 }

@@ -37,13 +37,13 @@ inline double SlabNode(int i, int j, int k, int ch)
   }
 }
 
-/// The camera above the slab's centre, looking down (y up in the image).
-inline void SetupTopCamera(bv::Frame& frame, int size, bool parallel)
+/// The camera above the slab's centre, looking down (y up in the image); fovy in degrees.
+inline void SetupTopCamera(bv::Frame& frame, int size, bool parallel, double fovy = Fovy)
 {
   const glm::dvec3 eye(0.5, 0.5, EyeZ), centre(0.5, 0.5, 0.0);
   const glm::dmat4 view = glm::lookAt(eye, centre, glm::dvec3(0, 1, 0));
   const glm::dmat4 proj = parallel ? glm::ortho(-0.6, 0.6, -0.6, 0.6, 0.5, 5.0)
-                                   : glm::perspective(glm::radians(Fovy), 1.0, 0.5, 5.0);
+                                   : glm::perspective(glm::radians(fovy), 1.0, 0.5, 5.0);
   frame.Setup(size, size, view, proj);
 }
 

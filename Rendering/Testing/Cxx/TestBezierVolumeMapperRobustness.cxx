@@ -8,8 +8,9 @@
 //   the point count; a non-numeric scalar array; a zero-width scalar range; an image too
 //   large to allocate;
 // - a camera inside the volume (cells cut by the near plane) and parallel projection, both
-//   against the reference renderer; extreme zoom (one cell far larger than the screen; the
-//   work per cell is bounded by MaximumStepsPerAxis); 1x1, resized windows and two renderers
+//   against the reference renderer; extreme zoom (cells thousands to millions of pixels wide:
+//   as accurate at every zoom, the work per cell bounded by the pixels it covers); 1x1,
+//   resized windows and two renderers
 //   with their own viewports in one window;
 // - a visibility cycle (a closed ring of twisted hexahedra), counted and resolved: its image
 //   against the reference renderer.
@@ -360,27 +361,38 @@ void TestCameras()
     BVM_CHECK(psnr >= c.MinPsnr, "%s: PSNR %.1f dB", c.Name, psnr);
   }
   {
-    // Extreme zoom: a 0.05 degree view angle, one cell far larger than the screen.
+    // Extreme zoom: view angles of 0.05 down to 0.000005 degrees, cells from thousands to
+    // millions of pixels wide. The part of a cell within the image keeps its density (at most
+    // MaximumStepsPerAxis steps across the image), so the image stays as close to the reference
+    // at every zoom, and the work per cell is bounded by the pixels it covers: at most
+    // MaximumStepsPerAxis sheets, each evaluated over the image only (one thread: 4 screen
+    // bands). Capping the steps per cell instead gave 22.4 M samples and 48.7 dB at 0.05.
     Camera cam(2.5, -2.0, 3.0);
-    cam.C->SetViewAngle(0.05);
     auto mapper = Mapper(source->GetOutput(), m);
-    mapper->SetMaximumStepsPerAxis(64);
+    const int steps = 64, size = 32;
+    mapper->SetMaximumStepsPerAxis(steps);
     mapper->SetNumberOfThreads(1);
-    bool ok = false;
-    vtkNew<vtkFloatArray> fd, ref;
-    Render(mapper, cam.C, 32, ok, fd);
-    // At most MaximumStepsPerAxis^3 samples per cell and screen band (up to 4 per thread).
-    const double bound = double(mapper->GetNumberOfCellsRendered()) * 65.0 * 65.0 * 64.0 * 4.0;
-    BVM_CHECK(ok && mapper->GetNumberOfSamples() <= bound, "zoom: %lld samples for %lld cells",
-      static_cast<long long>(mapper->GetNumberOfSamples()),
-      static_cast<long long>(mapper->GetNumberOfCellsRendered()));
-    mapper->SetRenderMethodToReference();
-    Render(mapper, cam.C, 32, ok, ref);
-    BVM_CHECK(ok, "zoom: the reference failed");
-    // Still accurate there: a cell's step counts are capped, not its geometry clipped.
-    const double psnr = RgbPsnr(fd, ref);
-    std::printf("zoom camera: PSNR %.1f dB against the reference\n", psnr);
-    BVM_CHECK(psnr >= 40.0, "zoom: PSNR %.1f dB", psnr);
+    for (double angle : { 0.05, 0.0005, 0.000005 })
+    {
+      cam.C->SetViewAngle(angle);
+      bool ok = false;
+      vtkNew<vtkFloatArray> fd, ref;
+      mapper->SetRenderMethodToForwardDifferences();
+      Render(mapper, cam.C, size, ok, fd);
+      const long long samples = mapper->GetNumberOfSamples();
+      const long long cells = mapper->GetNumberOfCellsRendered();
+      const double bound = 4.0 * cells * steps * size * size;
+      BVM_CHECK(ok && cells > 0 && samples <= bound, "zoom %g: %lld samples for %lld cells", angle,
+        samples, cells);
+      mapper->SetRenderMethodToReference();
+      Render(mapper, cam.C, size, ok, ref);
+      BVM_CHECK(ok, "zoom %g: the reference failed", angle);
+      const double psnr = RgbPsnr(fd, ref);
+      std::printf("zoom camera (view angle %g): %lld samples in %lld cells, PSNR %.1f dB against "
+                  "the reference\n",
+        angle, samples, cells, psnr);
+      BVM_CHECK(psnr >= 50.0, "zoom %g: PSNR %.1f dB", angle, psnr);
+    }
   }
   BVM_CHECK(m->Errors.empty(), "camera errors: '%s'", m->Errors.c_str());
 }
