@@ -129,6 +129,8 @@ struct RenderSettings
   int MaxSteps = 256;        ///< per axis, across the part of a cell within the image
   /// Sheets per cell at least this many times the data's relative variation across them.
   double SheetsPerDataRange = 32.0;
+  /// Fewer steps than one per pixel where a cell is flat (CellRenderer::Flatness).
+  bool AdaptiveSteps = true;
 };
 
 /// Render statistics, accumulated over RenderCell calls.
@@ -299,14 +301,49 @@ public:
     // A cell larger than the image gets proportionally more steps within its sheets (StepCap),
     // so that the part within the image keeps its density however far the camera zooms in; it
     // is then rendered in tiles of the lattice, of which only those over rect are computed
-    // (TiledSheets). The sheets a ray crosses do not grow with the zoom: they stay capped.
+    // (DirectSheets). The sheets a ray crosses do not grow with the zoom: they stay capped.
     const double diag = frame.Diagonal();
     auto steps = [&](double n, double len)
     { return StepCount(n, allInFront ? StepCap(len, diag, maxSteps) : maxSteps, allInFront); };
-    const int nu = steps(screenLen[0] * scale, screenLen[0]);
-    const int nv = steps(screenLen[1] * scale, screenLen[1]);
     const double range = tf.GetRangeMax() - tf.GetRangeMin();
-    const int nw = std::max(StepCount(screenLen[2] * scale, maxSteps, allInFront),
+    // Where the cell is flat, fewer steps than one per pixel keep the chords within tolerance
+    // of the curves (Flatness): the count of a direction is the smaller of the two.
+    double flat[3] = { screenLen[0] * scale, screenLen[1] * scale, screenLen[2] * scale };
+    if (settings.AdaptiveSteps && allInFront)
+    {
+      double curv[3] = { 0, 0, 0 }, dcurv[3] = { 0, 0, 0 }, w0 = 1e300, w1 = 0.0;
+      for (int axis = 0; axis < 3; ++axis)
+        for (int j = 0; j < 4; ++j)
+          for (int k = 0; k < 4; ++k)
+            for (int i = 0; i < 2; ++i)
+            {
+              const double* a = oc + NC * AxisIndex(axis, i, j, k);
+              const double* b = oc + NC * AxisIndex(axis, i + 1, j, k);
+              const double* c = oc + NC * AxisIndex(axis, i + 2, j, k);
+              SecondDifference(a, b, c, curv[axis], dcurv[axis]);
+            }
+      // The twists of the (u, v) nets: a sheet's quads are split into triangles.
+      for (int k = 0; k < 4; ++k)
+        for (int j = 0; j < 3; ++j)
+          for (int i = 0; i < 3; ++i)
+          {
+            const double* p00 = oc + NC * (i + 4 * j + 16 * k);
+            Twist(p00, p00 + NC, p00 + 4 * NC, p00 + 5 * NC, curv, dcurv);
+          }
+      for (int i = 0; i < 64; ++i)
+      {
+        w0 = std::min(w0, oc[NC * i + 2]);
+        w1 = std::max(w1, oc[NC * i + 2]);
+      }
+      // Along w the segments of a ray sample the data: its curvature in every direction counts.
+      const double dall = std::max({ dcurv[0], dcurv[1], dcurv[2] });
+      for (int axis = 0; axis < 3; ++axis)
+        flat[axis] = std::min(flat[axis],
+          scale * Flatness(std::sqrt(curv[axis]), axis == 2 ? dall : dcurv[axis], w1 / w0, range));
+    }
+    const int nu = steps(flat[0], screenLen[0]);
+    const int nv = steps(flat[1], screenLen[1]);
+    const int nw = std::max(StepCount(flat[2], maxSteps, allInFront),
       StepCount(scale * settings.SheetsPerDataRange * dataVar / range, maxSteps, allInFront));
     const bool tiled = nu > maxSteps || nv > maxSteps;
 
@@ -424,8 +461,12 @@ public:
           composite(l, x, y, prev, hit);
       };
     };
-    if (tiled)
-      this->TiledSheets(frame, oc, nu, nv, nw, box, stats, sheetFragment);
+    // The forward differences' set-up (three passes over the 64 x 5 tensor) costs more than
+    // evaluating the few vertices of a small lattice directly (each sheet's patch, then rows).
+    const double direct = (nw - 1) * (320.0 + 80.0 * (nv + 1) + 20.0 * (nu + 1) * (nv + 1));
+    const double differences = 4000.0 + 15.0 * (nw - 1) * (nu + 1) * (nv + 1);
+    if (tiled || direct < differences)
+      this->DirectSheets(frame, oc, nu, nv, nw, box, stats, sheetFragment);
     else
     {
       double fc[64 * 5];
@@ -716,13 +757,66 @@ private:
     return std::max(static_cast<int>(std::ceil(n)), 1);
   }
 
+  /// Chords of a cubic stay within this many pixels of its projection, and ...
+  static constexpr double PixelTolerance = 0.2;
+  /// ... within this fraction of the transfer function's range of its data, ...
+  static constexpr double DataTolerance = 1.0 / 2048.0;
+  /// ... and a step's clip w varies by at most this fraction (screen-linear interpolation).
+  static constexpr double PerspectiveTolerance = 0.05;
+
+  /**
+   * Steps along a direction that keep its chords within tolerance of the curves, from the
+   * largest second difference of its control rows in screen pixels (curv) and in data
+   * (dcurv): Wang's bound for cubics, n >= sqrt(3/4 M / tolerance) (the chord of a step h
+   * deviates at most h^2 max|f''| / 8 and |f''| <= 6 M); wRatio is the largest over the
+   * smallest clip w of the control points (perspective).
+   */
+  static double Flatness(double curv, double dcurv, double wRatio, double range)
+  {
+    const double geometry = std::sqrt(0.75 * curv / PixelTolerance);
+    const double data = range > 0.0 ? std::sqrt(0.75 * dcurv / (DataTolerance * range)) : 0.0;
+    const double perspective = (wRatio - 1.0) / PerspectiveTolerance;
+    return std::max({ geometry, data, perspective });
+  }
+
+  /// Raises curv2 (squared, screen pixels) and dcurv (data) to the second difference
+  /// a - 2 b + c.
+  static void SecondDifference(
+    const double* a, const double* b, const double* c, double& curv2, double& dcurv)
+  {
+    const double x = a[6] - 2.0 * b[6] + c[6], y = a[7] - 2.0 * b[7] + c[7];
+    curv2 = std::max(curv2, x * x + y * y);
+    dcurv = std::max(dcurv, std::fabs(a[4] - 2.0 * b[4] + c[4]));
+  }
+
+  /// Raises the first two directions' curvatures to 3 x the twist of the net's quad p00, p10,
+  /// p01, p11 (the mixed derivative of a bicubic is 9 x its twists, its chords' error 1/4 of
+  /// that per unit step in both directions, against 3/4 M along one); curv2 squared.
+  static void Twist(const double* p00, const double* p10, const double* p01, const double* p11,
+    double* curv2, double* dcurv)
+  {
+    const double x = p00[6] - p10[6] - p01[6] + p11[6], y = p00[7] - p10[7] - p01[7] + p11[7];
+    const double t2 = 9.0 * (x * x + y * y);
+    const double d = 3.0 * std::fabs(p00[4] - p10[4] - p01[4] + p11[4]);
+    for (int dir = 0; dir < 2; ++dir)
+    {
+      curv2[dir] = std::max(curv2[dir], t2);
+      dcurv[dir] = std::max(dcurv[dir], d);
+    }
+  }
+
   /**
    * Tessellates face (axis, index 0 or 3) of the oriented solid oc and scan-converts it within
    * box. The face's 16 control points are first put into a canonical order (of the 8
    * symmetries of the 4 x 4 net, the one whose first corner is lexicographically smallest in
    * clip space, then whose second corner precedes its third), and the step counts come from
    * the face alone: two cells sharing the face, whatever their orientation, produce the same
-   * vertices and triangles bit for bit. A face of more than TileSteps steps along a direction
+   * vertices and triangles bit for bit. Faces keep one step per pixel of their control
+   * polygons where the sheets go by flatness (AdaptiveSteps): two faces of a cell meeting at
+   * an edge tessellate it differently, and the sliver between their chords, rays through
+   * which miss an entry or an exit, must stay far below a pixel (at 0.02 pixels of chord
+   * error, 2 pixels in 3364 of the slab tests were off their closed form by up to 20%).
+   * A face of more than TileSteps steps along a direction
    * (in front of the near plane) is tessellated in tiles of the same lattice, and tiles whose
    * piece of the face lies outside box (by its control points' convex hull) are skipped.
    */
@@ -910,13 +1004,14 @@ private:
   }
 
   /**
-   * The interior sheets 1 .. nw - 1, front to back, of a cell whose sheets are larger than
-   * the forward differences take at once (a cell larger than the image): each sheet's bicubic
-   * patch (the cell's w curves at r / nw) is scan-converted in tiles (TiledPatch), only those
-   * over box.
+   * The interior sheets 1 .. nw - 1, front to back, evaluated directly rather than by forward
+   * differences: each sheet's bicubic patch (the cell's w curves at r / nw) is evaluated on
+   * its lattice as a face is (FaceTile), in tiles of which only those over box are computed
+   * (TiledPatch) where the lattice is larger than a tile (a cell larger than the image), at
+   * once where it is small (cheaper than the forward differences' set-up).
    */
   template <typename SheetFragment>
-  void TiledSheets(const Frame& frame, const double* oc, int nu, int nv, int nw,
+  void DirectSheets(const Frame& frame, const double* oc, int nu, int nv, int nw,
     const PixelRect& box, RenderStatistics& stats, SheetFragment&& sheetFragment)
   {
     const int n[2] = { nu, nv };
@@ -932,7 +1027,13 @@ private:
             wb[2] * oc[NC * (i + 32) + ch] + wb[3] * oc[NC * (i + 48) + ch];
         sheet[i][5] = static_cast<double>(r) / nw;
       }
-      stats.Samples += this->TiledPatch(frame, sheet, n, box, sheetFragment(r));
+      if (nu <= TileSteps && nv <= TileSteps)
+      {
+        this->FaceTile(frame, sheet, n, 0, nu, 0, nv, box, sheetFragment(r));
+        stats.Samples += static_cast<long long>(this->Mesh.size());
+      }
+      else
+        stats.Samples += this->TiledPatch(frame, sheet, n, box, sheetFragment(r));
     }
   }
 

@@ -119,20 +119,23 @@ inline void RasterizeTriangle(const RasterVertex& a, const RasterVertex& b0, con
   const int64_t y1 = std::min<int64_t>(detail::LastCentreAtOrBelow(maxY), rect.Y1 - 1);
   if (x0 > x1 || y0 > y1)
     return;
-  const bool tie0 = detail::OwnsTies(*b, *c), tie1 = detail::OwnsTies(*c, a),
-             tie2 = detail::OwnsTies(a, *b);
+  // An edge function owns a centre where it is > 0, or = 0 on a tie edge: >= bias, bias 0 or 1
+  // (the functions are integers). They step by constants along a row (exact integers).
+  const int64_t bias0 = detail::OwnsTies(*b, *c) ? 0 : 1, bias1 = detail::OwnsTies(*c, a) ? 0 : 1,
+                bias2 = detail::OwnsTies(a, *b) ? 0 : 1;
+  const int64_t dx0 = -(c->Y - b->Y) * SubPixelScale, dx1 = -(a.Y - c->Y) * SubPixelScale,
+                dx2 = -(b->Y - a.Y) * SubPixelScale;
   const double inv = 1.0 / static_cast<double>(area);
   for (int64_t y = y0; y <= y1; ++y)
   {
     const int64_t py = y * SubPixelScale + SubPixelScale / 2;
-    for (int64_t x = x0; x <= x1; ++x)
+    const int64_t px0 = x0 * SubPixelScale + SubPixelScale / 2;
+    int64_t e0 = detail::Edge(*b, *c, px0, py);
+    int64_t e1 = detail::Edge(*c, a, px0, py);
+    int64_t e2 = detail::Edge(a, *b, px0, py);
+    for (int64_t x = x0; x <= x1; ++x, e0 += dx0, e1 += dx1, e2 += dx2)
     {
-      const int64_t px = x * SubPixelScale + SubPixelScale / 2;
-      const int64_t e0 = detail::Edge(*b, *c, px, py);
-      const int64_t e1 = detail::Edge(*c, a, px, py);
-      const int64_t e2 = detail::Edge(a, *b, px, py);
-      if ((e0 > 0 || (e0 == 0 && tie0)) && (e1 > 0 || (e1 == 0 && tie1)) &&
-        (e2 > 0 || (e2 == 0 && tie2)))
+      if (e0 >= bias0 && e1 >= bias1 && e2 >= bias2)
       {
         const double l0 = e0 * inv, l1 = e1 * inv, l2 = e2 * inv;
         fragment(static_cast<int>(x), static_cast<int>(y),

@@ -4,6 +4,7 @@
 // - a homogeneous slab of physical thickness L, meshed with strongly non-uniform warped cells,
 //   composites in Physical mode to 1 - (1 - a)^(ds/u) at every covered pixel within 1%, ds the
 //   path length of the pixel's ray through the slab (parallel and perspective);
+// - so it does with the sheets' steps by flatness (the default) and with one step per pixel;
 // - so it does at extreme zoom (view angles of 0.05 and 0.0005 degrees: every cell thousands of
 //   pixels wide, rendered in tiles over the image), with the work per cell bounded by the
 //   pixels it covers;
@@ -79,12 +80,14 @@ void RenderSlabCells(bv::CellRenderer& renderer, NodeFn&& node, const bv::Transf
 }
 
 void RenderSlab(bv::OpacityMode mode, bv::Frame& frame, bv::RenderStatistics& stats,
-  double alpha = Alpha, double unitDistance = UnitDistance, int maxSteps = 256)
+  double alpha = Alpha, double unitDistance = UnitDistance, int maxSteps = 256,
+  bool adaptive = true)
 {
   bv::RenderSettings settings;
   settings.Opacity = mode;
   settings.UnitDistance = unitDistance;
   settings.MaxSteps = maxSteps;
+  settings.AdaptiveSteps = adaptive;
   bv::CellRenderer renderer;
   RenderSlabCells(renderer, Node, Constant(alpha), settings, frame, stats);
 }
@@ -123,7 +126,8 @@ void TestRasterizerWatertight()
   BV_CHECK(holes == 0, "%d interior pixels not covered", holes);
 }
 
-void TestPhysicalSlab(bool parallel, bool opaqueMiddle, double fovy = Fovy, int maxSteps = 256)
+void TestPhysicalSlab(
+  bool parallel, bool opaqueMiddle, double fovy = Fovy, int maxSteps = 256, bool adaptive = true)
 {
   const int size = fovy < 1.0 ? 64 : 96;
   bv::Frame frame;
@@ -134,7 +138,7 @@ void TestPhysicalSlab(bool parallel, bool opaqueMiddle, double fovy = Fovy, int 
     for (auto& d : frame.OpaqueDepth)
       d = float(EyeZ - cut);
   bv::RenderStatistics stats;
-  RenderSlab(bv::OpacityMode::Physical, frame, stats, Alpha, UnitDistance, maxSteps);
+  RenderSlab(bv::OpacityMode::Physical, frame, stats, Alpha, UnitDistance, maxSteps, adaptive);
   int covered = 0, bad = 0;
   double worst = 0.0;
   for (int y = 0; y < size; ++y)
@@ -170,8 +174,9 @@ void TestPhysicalSlab(bool parallel, bool opaqueMiddle, double fovy = Fovy, int 
   BV_CHECK(bad == 0, "%s%s: %d of %d pixels off 1 - (1 - a)^(ds/u) by more than 1%% (worst %.4f)",
     parallel ? "parallel" : "perspective", opaqueMiddle ? " cut" : "", bad, covered, worst);
   BV_CHECK(worst < 0.01, "worst relative error %.5f", worst);
-  std::printf("slab %s%s: %d pixels, worst relative error %.2e\n",
-    parallel ? "parallel" : "perspective", opaqueMiddle ? " cut" : "", covered, worst);
+  std::printf("slab %s%s%s: %d pixels, worst relative error %.2e, %lld samples\n",
+    parallel ? "parallel" : "perspective", opaqueMiddle ? " cut" : "",
+    adaptive ? "" : " (one step per pixel)", covered, worst, stats.Samples);
   BV_CHECK(stats.Composited > 0 && stats.Cells + stats.Culled == (N - 1) * (N - 1) * (N - 1),
     "statistics: composited %lld cells %lld", stats.Composited, stats.Cells);
   if (opaqueMiddle)
@@ -339,6 +344,9 @@ int main()
   for (bool parallel : { true, false })
     for (bool cut : { false, true })
       TestPhysicalSlab(parallel, cut);
+  // The same closed form with one step per pixel of the control polygons in the sheets too.
+  for (bool cut : { false, true })
+    TestPhysicalSlab(false, cut, Fovy, 256, false);
   for (int maxSteps : { 256, 16 })
     for (double fovy : { 0.05, 0.0005 })
       TestPhysicalSlab(false, false, fovy, maxSteps);
