@@ -51,7 +51,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
+#include <deque>
 #include <limits>
+#include <unordered_map>
 #include <vector>
 
 namespace bv
@@ -131,6 +134,8 @@ struct RenderSettings
   double SheetsPerDataRange = 32.0;
   /// Fewer steps than one per pixel where a cell is flat (CellRenderer::Flatness).
   bool AdaptiveSteps = true;
+  /// A face's fragments kept for the neighbour that shares it (SharedFaces).
+  bool ShareFaces = true;
 };
 
 /// Render statistics, accumulated over RenderCell calls.
@@ -213,6 +218,143 @@ struct Frame
     return std::sqrt(static_cast<double>(this->Width) * this->Width +
       static_cast<double>(this->Height) * this->Height);
   }
+};
+
+/**
+ * The fragments of faces rendered by one cell, kept for the neighbour that shares the face: a
+ * face is identified by its canonical control net (clip x, y, w, depth, data), its step counts,
+ * the rectangle and the image, which together determine its fragments exactly. Each face is
+ * given back once (a face has two cells) and dropped; the oldest are dropped beyond
+ * MaxFragments (16 bytes each), so memory stays bounded whatever the order of the cells.
+ */
+class SharedFaces
+{
+public:
+  struct Fragment
+  {
+    int X, Y;
+    float D, S;
+  };
+  struct Key
+  {
+    double Net[16][5];
+    int Steps[2];
+    int Rect[4];
+    int Size[2];
+    uint64_t Hash = 0;
+    template <int NF>
+    void Set(const double (*net)[NF], const int fn[2], const PixelRect& r, const Frame& frame)
+    {
+      for (int i = 0; i < 16; ++i)
+        for (int ch = 0; ch < 5; ++ch)
+          this->Net[i][ch] = net[i][ch];
+      this->Steps[0] = fn[0];
+      this->Steps[1] = fn[1];
+      this->Rect[0] = r.X0;
+      this->Rect[1] = r.Y0;
+      this->Rect[2] = r.X1;
+      this->Rect[3] = r.Y1;
+      this->Size[0] = frame.Width;
+      this->Size[1] = frame.Height;
+      // FNV-1a over the bytes of the corners and the step counts.
+      uint64_t h = 1469598103934665603ull;
+      auto mix = [&h](const void* p, size_t n)
+      {
+        const unsigned char* b = static_cast<const unsigned char*>(p);
+        for (size_t i = 0; i < n; ++i)
+          h = (h ^ b[i]) * 1099511628211ull;
+      };
+      for (int i : { 0, 3, 12, 15 })
+        mix(this->Net[i], 3 * sizeof(double));
+      mix(this->Steps, sizeof(this->Steps));
+      this->Hash = h;
+    }
+    bool operator==(const Key& o) const
+    {
+      return std::memcmp(this->Net, o.Net, sizeof(this->Net)) == 0 &&
+        std::memcmp(this->Steps, o.Steps, sizeof(this->Steps)) == 0 &&
+        std::memcmp(this->Rect, o.Rect, sizeof(this->Rect)) == 0 &&
+        std::memcmp(this->Size, o.Size, sizeof(this->Size)) == 0;
+    }
+  };
+
+  /// Fragments kept at most over all faces (default 256 k, 4 MB; the blunt fin at 512² needs
+  /// 64 k to keep every face until its second cell).
+  size_t MaxFragments = size_t(1) << 18;
+  /// Faces given back to their second cell.
+  long long Hits = 0;
+
+  /// The fragments kept for key, or null.
+  const std::vector<Fragment>* Find(const Key& key) const
+  {
+    auto it = this->Faces.find(key.Hash);
+    return it != this->Faces.end() && it->second.K == key ? &it->second.Fragments : nullptr;
+  }
+  /// Drops the face of key (its second cell has taken it).
+  void Release(const Key& key)
+  {
+    auto it = this->Faces.find(key.Hash);
+    if (it != this->Faces.end())
+    {
+      this->Total -= it->second.Fragments.size();
+      this->Spare.swap(it->second.Fragments);
+      this->Faces.erase(it);
+    }
+  }
+  /// An empty list to fill with a face's fragments, then Keep(key).
+  std::vector<Fragment>& Begin()
+  {
+    this->Pending.clear();
+    return this->Pending;
+  }
+  void Keep(const Key& key)
+  {
+    if (this->Pending.empty() || this->Faces.count(key.Hash))
+      return; // nothing to share, or a hash collision: the first stays
+    Entry& e = this->Faces[key.Hash];
+    e.K = key;
+    e.Fragments.swap(this->Pending);
+    this->Pending.swap(this->Spare);
+    this->Total += e.Fragments.size();
+    this->Order.push_back(key.Hash);
+    while (this->Total > this->MaxFragments && !this->Order.empty())
+    {
+      auto it = this->Faces.find(this->Order.front());
+      this->Order.pop_front();
+      if (it != this->Faces.end())
+      {
+        this->Total -= it->second.Fragments.size();
+        this->Faces.erase(it);
+      }
+    }
+    if (this->Order.size() > 4 * this->Faces.size() + 1024)
+    {
+      // Drop the released faces' places in the order.
+      std::deque<uint64_t> live;
+      for (uint64_t h : this->Order)
+        if (this->Faces.count(h))
+          live.push_back(h);
+      this->Order.swap(live);
+    }
+  }
+  void Clear()
+  {
+    this->Faces.clear();
+    this->Order.clear();
+    this->Total = 0;
+  }
+  size_t Size() const { return this->Faces.size(); }
+
+private:
+  struct Entry
+  {
+    Key K;
+    std::vector<Fragment> Fragments;
+  };
+  std::unordered_map<uint64_t, Entry> Faces;
+  std::deque<uint64_t> Order;
+  std::vector<Fragment> Pending, Spare;
+  size_t Total = 0;
 };
 
 /**
@@ -360,10 +502,14 @@ public:
     auto local = [&](int x, int y) { return static_cast<size_t>(y - box.Y0) * bw + (x - box.X0); };
 
     // 6. The six faces give each pixel's entry and exit. A face shared by two cells is
-    // tessellated identically by both (FaceMesh), so the exit of one is the entry of the next.
+    // tessellated identically by both (RenderFace), so the exit of one is the entry of the
+    // next; the second cell takes the first one's fragments (SharedFaces) where the opacity
+    // does not need the cells' own parametric w (all modes but PerLayer).
+    const bool share = settings.ShareFaces && settings.Opacity != OpacityMode::PerLayer;
     for (int face = 0; face < 6; ++face)
     {
       this->RenderFace(frame, oc, face / 2, (face % 2) * 3, scale, maxSteps, allInFront, box,
+        share ? &clip : nullptr,
         [&](int x, int y, float d, float s, float wp)
         {
           const size_t l = local(x, y);
@@ -822,7 +968,8 @@ private:
    */
   template <typename Fragment>
   void RenderFace(const Frame& frame, const double* oc, int axis, int index, double scale,
-    int maxSteps, bool allInFront, const PixelRect& box, Fragment&& fragment)
+    int maxSteps, bool allInFront, const PixelRect& box, const PixelRect* shareIn,
+    Fragment&& fragment)
   {
     // Face net f(a, b), a, b in 0..3, as indices into oc.
     int net[16];
@@ -901,10 +1048,35 @@ private:
     for (int i = 0; i < 16; ++i)
       for (int ch = 0; ch < NF; ++ch)
         cnet[i][ch] = oc[NC * best[i] + ch];
+    SharedFaces::Key key;
+    if (shareIn)
+    {
+      key.Set(cnet, fn, *shareIn, frame);
+      if (const std::vector<SharedFaces::Fragment>* kept = this->Shared.Find(key))
+      {
+        // The neighbour's fragments: the same pixels, depths and data bit for bit. They lie
+        // within this cell's box too (the face is in both cells' hulls); checked all the same.
+        for (const SharedFaces::Fragment& f : *kept)
+          if (f.X >= box.X0 && f.X < box.X1 && f.Y >= box.Y0 && f.Y < box.Y1)
+            fragment(f.X, f.Y, f.D, f.S, 0.f);
+        this->Shared.Release(key);
+        ++this->Shared.Hits;
+        return;
+      }
+    }
+    std::vector<SharedFaces::Fragment>* keep = shareIn ? &this->Shared.Begin() : nullptr;
+    auto raster = [&](int x, int y, float d, float s, float wp)
+    {
+      if (keep)
+        keep->push_back(SharedFaces::Fragment{ x, y, d, s });
+      fragment(x, y, d, s, wp);
+    };
     if (!allInFront || (fn[0] <= TileSteps && fn[1] <= TileSteps))
-      this->FaceTile(frame, cnet, fn, 0, fn[0], 0, fn[1], box, fragment);
+      this->FaceTile(frame, cnet, fn, 0, fn[0], 0, fn[1], box, raster);
     else
-      this->TiledPatch(frame, cnet, fn, box, fragment);
+      this->TiledPatch(frame, cnet, fn, box, raster);
+    if (keep)
+      this->Shared.Keep(key);
   }
 
   /**
@@ -1126,6 +1298,11 @@ private:
     this->Fragments.clear();
   }
 
+public:
+  /// Faces rendered by one cell, kept for its neighbour (not in PerLayer mode).
+  SharedFaces Shared;
+
+private:
   ForwardDifferencer FD;
   std::vector<double> Sheet;
   std::vector<double> Bases[2];

@@ -11,6 +11,8 @@
 // - opaque depth in the middle of the slab cuts the path there;
 // - a single cell in PerLayer mode composites to alpha_voxel, with the thickness N to
 //   1 - (1 - a)^(1/N); None composites its segments at the raw opacity;
+// - a face shared by two cells is computed once (the second takes the first's fragments), with
+//   the image the same bit for bit, also when the store of kept faces overflows;
 // - deferred mode (visibility cycles) gives the direct image bit for bit on cells already in
 //   order, also when its fragment store overflows and composites in batches.
 #include "bvCatmullRom.h"
@@ -256,6 +258,56 @@ void TestSingleCell()
 }
 } // namespace
 
+// A face shared by two cells is tessellated and scan-converted once: the second cell takes
+// the first one's fragments. The image is the same bit for bit as with every face computed
+// by both of its cells, also when the store is too small and drops faces.
+void TestSharedFaces()
+{
+  bv::TransferFunctionTable tf;
+  tf.Build(64, 0.0, 1.0,
+    [](double s, float c[4])
+    {
+      c[0] = float(s);
+      c[1] = 0.3f;
+      c[2] = float(1.0 - s);
+      c[3] = 0.4f;
+    });
+  auto node = [](int i, int j, int k, int ch)
+  { return ch < 3 ? bvtest::SlabNode(i, j, k, ch) : bvtest::SlabNode(i, j, k, 0); };
+  bv::Frame frames[3];
+  long long hits[3] = { 0, 0, 0 };
+  for (int mode = 0; mode < 3; ++mode)
+  {
+    SetupTopCamera(frames[mode], 96, false);
+    bv::RenderSettings settings;
+    settings.UnitDistance = UnitDistance;
+    settings.ShareFaces = mode != 0;
+    bv::CellRenderer renderer;
+    if (mode == 2)
+      renderer.Shared.MaxFragments = 3000;
+    bv::RenderStatistics stats;
+    RenderSlabCells(renderer, node, tf, settings, frames[mode], stats);
+    hits[mode] = renderer.Shared.Hits;
+  }
+  for (int mode = 1; mode < 3; ++mode)
+  {
+    int differ = 0;
+    for (size_t i = 0; i < frames[0].Color.size(); ++i)
+    {
+      const bv::Pixel& a = frames[0].Color[i];
+      const bv::Pixel& b = frames[mode].Color[i];
+      differ += a.R != b.R || a.G != b.G || a.B != b.B || a.A != b.A;
+    }
+    BV_CHECK(differ == 0, "shared faces (%s): %d pixels differ", mode == 1 ? "all" : "few", differ);
+  }
+  // The slab's 4 x 4 x 4 cells share 144 faces; rendered layer by layer, each is given back
+  // unless it covers no pixel centre (walls seen edge-on from above).
+  BV_CHECK(hits[0] == 0 && hits[1] > 100 && hits[1] <= 144 && hits[2] > 0 && hits[2] < hits[1],
+    "faces shared: %lld / %lld / %lld", hits[0], hits[1], hits[2]);
+  std::printf(
+    "shared faces: %lld of 144 (%lld with a store of 3000 fragments)\n", hits[1], hits[2]);
+}
+
 // Early termination: in a nearly opaque slab, pixels stop taking segments once saturated
 // (the cells behind are culled or their segments hidden), and stay below full opacity.
 void TestEarlyTermination()
@@ -338,6 +390,7 @@ void TestDeferred()
 
 int main()
 {
+  TestSharedFaces();
   TestDeferred();
   TestEarlyTermination();
   TestRasterizerWatertight();
