@@ -14,21 +14,26 @@
  * - orient: the parametric axis most along the view ray becomes w (the sheet axis), sheets are
  *   visited from the viewer away;
  * - step counts per axis from the projected length of the control polygons (an upper bound on
- *   the curves' screen length by the convex hull) times the step scale; the sheet count also
- *   follows the data's variation across the sheets, so a cell seen along w keeps its depth
- *   resolution; the counts are capped at MaxSteps across the part of the cell within the
- *   image: a cell larger than the image gets proportionally more steps within its faces and
- *   sheets, tessellated in tiles of which only those over the rectangle are computed, so the
- *   density on screen survives any zoom and the work is bounded by the pixels covered;
- * - each sheet is a mesh of micro-quads between its forward-difference vertices, scan-converted
- *   with the pixel-centre rule (bvRasterizer.h): one hit per pixel per sheet, no seams; a
- *   per-pixel stamp keeps a folded sheet from compositing a pixel twice (the paper's redundancy
- *   test);
+ *   the curves' screen length by the convex hull) times the step scale, for the faces; the
+ *   sheets take fewer where the cell is flat: the count keeping chords within tolerance of the
+ *   curves (Flatness: Wang's bound on second differences in pixels and in data, and the clip
+ *   w's variation), when smaller; the sheet count also follows the data's variation across the
+ *   sheets, so a cell seen along w keeps its depth resolution; the counts are capped at
+ *   MaxSteps across the part of the cell within the image: a cell larger than the image gets
+ *   proportionally more steps within its faces and sheets, tessellated in tiles of which only
+ *   those over the rectangle are computed, so the density on screen survives any zoom and the
+ *   work is bounded by the pixels covered;
+ * - each sheet is a mesh of micro-quads between its vertices (forward differences; direct
+ *   evaluation of the sheet's patch where the lattice is too small to repay their set-up, and
+ *   for tiles), scan-converted with the pixel-centre rule (bvRasterizer.h): one hit per pixel
+ *   per sheet, no seams; a per-pixel stamp keeps a folded sheet from compositing a pixel twice
+ *   (the paper's redundancy test);
  * - the cell's six faces are scan-converted too and give each pixel's entry and exit of the
- *   ray; the ray's path through the cell is cut into segments at the sheets' hits, entry and
- *   exit included, so the segments' lengths telescope to the path length through the volume;
- *   where a ray leaves a (non-convex) cell and enters it again (four face hits), the gap
- *   between is left out;
+ *   ray (a face shared with a cell rendered before is taken from it: SharedFaces); the ray's
+ *   path through the cell is cut into segments at the sheets' hits, entry and exit included,
+ *   so the segments' lengths telescope to the path length through the volume; where a ray
+ *   leaves a (non-convex) cell and enters it again (four face hits), the gap between is left
+ *   out;
  * - each segment is composited with the transfer function at its mean data value and the
  *   opacity of the mode: Physical 1 - (1 - a)^(ds/u), ds the physical length of the segment
  *   along the view ray and u the unit distance (VTK's ScalarOpacityUnitDistance); PerLayer the
@@ -485,7 +490,11 @@ public:
     }
     const int nu = steps(flat[0], screenLen[0]);
     const int nv = steps(flat[1], screenLen[1]);
-    const int nw = std::max(StepCount(flat[2], maxSteps, allInFront),
+    // The sheets cut each ray into its segments: by flatness alone a flat cell would get one
+    // segment per ray, so they keep a fraction of one per pixel of the w polygons.
+    const double sheets =
+      settings.AdaptiveSteps ? std::max(flat[2], SheetFraction * screenLen[2] * scale) : flat[2];
+    const int nw = std::max(StepCount(sheets, maxSteps, allInFront),
       StepCount(scale * settings.SheetsPerDataRange * dataVar / range, maxSteps, allInFront));
     const bool tiled = nu > maxSteps || nv > maxSteps;
 
@@ -909,6 +918,11 @@ private:
   static constexpr double DataTolerance = 1.0 / 2048.0;
   /// ... and a step's clip w varies by at most this fraction (screen-linear interpolation).
   static constexpr double PerspectiveTolerance = 0.05;
+  /// Sheets at least this fraction of one per pixel of the w control polygons: the rays'
+  /// segments sample the data along them (measured at 512^2 against the reference, Step Scale 1:
+  /// none 64.0 / 71.4 dB on the torus / blunt fin tricubic, 0.35 69.4 / 72.1 dB, one per pixel
+  /// 76.5 / 74.4 dB with 2.5 / 1.5 times the segments).
+  static constexpr double SheetFraction = 0.35;
 
   /**
    * Steps along a direction that keep its chords within tolerance of the curves, from the

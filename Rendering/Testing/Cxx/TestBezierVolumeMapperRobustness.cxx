@@ -366,8 +366,9 @@ void TestCameras()
     // MaximumStepsPerAxis steps across the image), so the image stays as close to the reference
     // at every zoom, and the work per cell is bounded by the pixels it covers: at most
     // MaximumStepsPerAxis sheets, each evaluated over the image only (one thread: 4 screen
-    // bands). Capping the steps per cell instead gave 22.4 M samples and 48.7 dB at 0.05
-    // (with one step per pixel in the sheets; with steps by flatness 49.8, 58.8, 58.8 dB).
+    // bands of 8 rows, so the tiles' overhang dominates: at most 8 samples per pixel and sheet).
+    // Capping the steps per cell instead gave 22.4 M samples and 48.7 dB at 0.05 (now 6.6 M,
+    // 48.8 dB, and 0.5-0.7 M samples, 58.8 dB deeper in).
     Camera cam(2.5, -2.0, 3.0);
     auto mapper = Mapper(source->GetOutput(), m);
     const int steps = 64, size = 32;
@@ -382,7 +383,7 @@ void TestCameras()
       Render(mapper, cam.C, size, ok, fd);
       const long long samples = mapper->GetNumberOfSamples();
       const long long cells = mapper->GetNumberOfCellsRendered();
-      const double bound = 4.0 * cells * steps * size * size;
+      const double bound = 8.0 * cells * steps * size * size;
       BVM_CHECK(ok && cells > 0 && samples <= bound, "zoom %g: %lld samples for %lld cells", angle,
         samples, cells);
       mapper->SetRenderMethodToReference();
