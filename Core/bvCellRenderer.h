@@ -288,6 +288,8 @@ public:
   size_t MaxFragments = size_t(1) << 18;
   /// Faces given back to their second cell.
   long long Hits = 0;
+  /// Faces of fewer quads are not kept (computing them again is cheaper).
+  static constexpr int MinQuads = 6;
 
   /// The fragments kept for key, or null.
   const std::vector<Fragment>* Find(const Key& key) const
@@ -1063,6 +1065,9 @@ private:
       for (int ch = 0; ch < NF; ++ch)
         cnet[i][ch] = oc[NC * best[i] + ch];
     SharedFaces::Key key;
+    // A face of a few quads costs less to compute again than to key, find and keep.
+    if (shareIn && fn[0] * fn[1] < SharedFaces::MinQuads)
+      shareIn = nullptr;
     if (shareIn)
     {
       key.Set(cnet, fn, *shareIn, frame);
