@@ -246,6 +246,7 @@ public:
     int Steps[2];
     int Rect[4];
     int Size[2];
+    double Near = 0.0; // the near plane decides which vertices are valid
     uint64_t Hash = 0;
     template <int NF>
     void Set(const double (*net)[NF], const int fn[2], const PixelRect& r, const Frame& frame)
@@ -261,6 +262,7 @@ public:
       this->Rect[3] = r.Y1;
       this->Size[0] = frame.Width;
       this->Size[1] = frame.Height;
+      this->Near = frame.NearDepth;
       // FNV-1a over the bytes of the corners and the step counts.
       uint64_t h = 1469598103934665603ull;
       auto mix = [&h](const void* p, size_t n)
@@ -279,12 +281,14 @@ public:
       return std::memcmp(this->Net, o.Net, sizeof(this->Net)) == 0 &&
         std::memcmp(this->Steps, o.Steps, sizeof(this->Steps)) == 0 &&
         std::memcmp(this->Rect, o.Rect, sizeof(this->Rect)) == 0 &&
-        std::memcmp(this->Size, o.Size, sizeof(this->Size)) == 0;
+        std::memcmp(this->Size, o.Size, sizeof(this->Size)) == 0 &&
+        std::memcmp(&this->Near, &o.Near, sizeof(this->Near)) == 0;
     }
   };
 
-  /// Fragments kept at most over all faces (default 256 k, 4 MB; the blunt fin at 512² needs
-  /// 64 k to keep every face until its second cell).
+  /// Fragments kept at most over all faces, each face's key counted as the fragments its
+  /// memory would hold (default 256 k, 4 MB in all; the blunt fin at 512² needs 64 k). A face
+  /// of more fragments than that is not kept.
   size_t MaxFragments = size_t(1) << 18;
   /// Faces given back to their second cell.
   long long Hits = 0;
@@ -303,7 +307,7 @@ public:
     auto it = this->Faces.find(key.Hash);
     if (it != this->Faces.end())
     {
-      this->Total -= it->second.Fragments.size();
+      this->Total -= Cost(it->second.Fragments.size());
       this->Spare.swap(it->second.Fragments);
       this->Faces.erase(it);
     }
@@ -316,13 +320,19 @@ public:
   }
   void Keep(const Key& key)
   {
-    if (this->Pending.empty() || this->Faces.count(key.Hash))
-      return; // nothing to share, or a hash collision: the first stays
+    if (this->Pending.empty() || Cost(this->Pending.size()) > this->MaxFragments ||
+      this->Faces.count(key.Hash))
+    {
+      // Nothing to share, too much to keep, or a hash collision (the first stays).
+      if (this->Pending.capacity() > this->MaxFragments)
+        std::vector<Fragment>().swap(this->Pending);
+      return;
+    }
     Entry& e = this->Faces[key.Hash];
     e.K = key;
     e.Fragments.swap(this->Pending);
     this->Pending.swap(this->Spare);
-    this->Total += e.Fragments.size();
+    this->Total += Cost(e.Fragments.size());
     this->Order.push_back(key.Hash);
     while (this->Total > this->MaxFragments && !this->Order.empty())
     {
@@ -330,7 +340,7 @@ public:
       this->Order.pop_front();
       if (it != this->Faces.end())
       {
-        this->Total -= it->second.Fragments.size();
+        this->Total -= Cost(it->second.Fragments.size());
         this->Faces.erase(it);
       }
     }
@@ -358,6 +368,11 @@ private:
     Key K;
     std::vector<Fragment> Fragments;
   };
+  /// A face's memory in fragments: its own and its entry's (key, vector, map node).
+  static size_t Cost(size_t fragments)
+  {
+    return fragments + (sizeof(Entry) + 64) / sizeof(Fragment);
+  }
   std::unordered_map<uint64_t, Entry> Faces;
   std::deque<uint64_t> Order;
   std::vector<Fragment> Pending, Spare;
@@ -556,7 +571,8 @@ public:
       }
     }
 
-    // 7. The interior sheets by forward differences; each hit ends a segment.
+    // 7. The interior sheets (forward differences, or direct evaluation: DirectSheets); each
+    // hit ends a segment.
     auto composite = [&](size_t l, int x, int y, const Hit& a, const Hit& b)
     {
       const size_t pix = static_cast<size_t>(y) * frame.Width + x;
@@ -1087,7 +1103,15 @@ private:
     auto raster = [&](int x, int y, float d, float s, float wp)
     {
       if (keep)
-        keep->push_back(SharedFaces::Fragment{ x, y, d, s });
+      {
+        if (keep->size() < this->Shared.MaxFragments)
+          keep->push_back(SharedFaces::Fragment{ x, y, d, s });
+        else
+        {
+          keep->clear(); // too large to keep: its neighbour computes it again
+          keep = nullptr;
+        }
+      }
       fragment(x, y, d, s, wp);
     };
     if (!allInFront || (fn[0] <= TileSteps && fn[1] <= TileSteps))
@@ -1096,6 +1120,8 @@ private:
       this->TiledPatch(frame, cnet, fn, box, raster);
     if (keep)
       this->Shared.Keep(key);
+    else if (shareIn)
+      this->Shared.Begin(); // the list of a face too large is dropped
   }
 
   /**

@@ -260,7 +260,7 @@ void TestSingleCell()
 
 // A face shared by two cells is tessellated and scan-converted once: the second cell takes
 // the first one's fragments. The image is the same bit for bit as with every face computed
-// by both of its cells, also when the store is too small and drops faces.
+// by both of its cells, also when the store is too small and drops faces or keeps none.
 void TestSharedFaces()
 {
   bv::TransferFunctionTable tf;
@@ -274,22 +274,22 @@ void TestSharedFaces()
     });
   auto node = [](int i, int j, int k, int ch)
   { return ch < 3 ? bvtest::SlabNode(i, j, k, ch) : bvtest::SlabNode(i, j, k, 0); };
-  bv::Frame frames[3];
-  long long hits[3] = { 0, 0, 0 };
-  for (int mode = 0; mode < 3; ++mode)
+  bv::Frame frames[4];
+  long long hits[4] = { 0, 0, 0, 0 };
+  for (int mode = 0; mode < 4; ++mode)
   {
     SetupTopCamera(frames[mode], 96, false);
     bv::RenderSettings settings;
     settings.UnitDistance = UnitDistance;
     settings.ShareFaces = mode != 0;
     bv::CellRenderer renderer;
-    if (mode == 2)
-      renderer.Shared.MaxFragments = 3000;
+    if (mode >= 2)
+      renderer.Shared.MaxFragments = mode == 2 ? 3000 : 40; // 40: less than a key costs
     bv::RenderStatistics stats;
     RenderSlabCells(renderer, node, tf, settings, frames[mode], stats);
     hits[mode] = renderer.Shared.Hits;
   }
-  for (int mode = 1; mode < 3; ++mode)
+  for (int mode = 1; mode < 4; ++mode)
   {
     int differ = 0;
     for (size_t i = 0; i < frames[0].Color.size(); ++i)
@@ -298,12 +298,13 @@ void TestSharedFaces()
       const bv::Pixel& b = frames[mode].Color[i];
       differ += a.R != b.R || a.G != b.G || a.B != b.B || a.A != b.A;
     }
-    BV_CHECK(differ == 0, "shared faces (%s): %d pixels differ", mode == 1 ? "all" : "few", differ);
+    BV_CHECK(differ == 0, "shared faces (store %d): %d pixels differ", mode, differ);
   }
   // The slab's 4 x 4 x 4 cells share 144 faces; rendered layer by layer, each is given back
   // unless it covers no pixel centre (walls seen edge-on from above).
-  BV_CHECK(hits[0] == 0 && hits[1] > 100 && hits[1] <= 144 && hits[2] > 0 && hits[2] < hits[1],
-    "faces shared: %lld / %lld / %lld", hits[0], hits[1], hits[2]);
+  BV_CHECK(hits[0] == 0 && hits[1] > 100 && hits[1] <= 144 && hits[2] > 0 && hits[2] < hits[1] &&
+      hits[3] == 0,
+    "faces shared: %lld / %lld / %lld / %lld", hits[0], hits[1], hits[2], hits[3]);
   std::printf(
     "shared faces: %lld of 144 (%lld with a store of 3000 fragments)\n", hits[1], hits[2]);
 }
