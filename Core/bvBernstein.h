@@ -119,6 +119,28 @@ inline int AxisIndex(int axis, int i, int j, int k)
 }
 
 /**
+ * de Casteljau subdivision of one cubic at parameter t: `lower` covers [0, t] and `upper`
+ * [t, 1], each reparametrised to [0, 1]. p may alias neither output.
+ */
+inline void SplitCubic(const double p[4], double t, double lower[4], double upper[4])
+{
+  const double p01 = p[0] + t * (p[1] - p[0]);
+  const double p12 = p[1] + t * (p[2] - p[1]);
+  const double p23 = p[2] + t * (p[3] - p[2]);
+  const double p012 = p01 + t * (p12 - p01);
+  const double p123 = p12 + t * (p23 - p12);
+  const double mid = p012 + t * (p123 - p012);
+  lower[0] = p[0];
+  lower[1] = p01;
+  lower[2] = p012;
+  lower[3] = mid;
+  upper[0] = mid;
+  upper[1] = p123;
+  upper[2] = p23;
+  upper[3] = p[3];
+}
+
+/**
  * de Casteljau subdivision of the solid along `axis` (0 = u, 1 = v, 2 = w) at parameter t:
  * `lower` covers [0, t] and `upper` [t, 1] of that axis, each reparametrised to [0, 1].
  */
@@ -129,17 +151,10 @@ inline void SubdivideSolid(
     for (int j = 0; j < 4; ++j)
       for (int ch = 0; ch < nc; ++ch)
       {
-        double p[4];
+        double p[4], lo[4], hi[4];
         for (int i = 0; i < 4; ++i)
           p[i] = ctrl[AxisIndex(axis, i, j, k) * nc + ch];
-        const double p01 = p[0] + t * (p[1] - p[0]);
-        const double p12 = p[1] + t * (p[2] - p[1]);
-        const double p23 = p[2] + t * (p[3] - p[2]);
-        const double p012 = p01 + t * (p12 - p01);
-        const double p123 = p12 + t * (p23 - p12);
-        const double mid = p012 + t * (p123 - p012);
-        const double lo[4] = { p[0], p01, p012, mid };
-        const double hi[4] = { mid, p123, p23, p[3] };
+        SplitCubic(p, t, lo, hi);
         for (int i = 0; i < 4; ++i)
         {
           lower[AxisIndex(axis, i, j, k) * nc + ch] = lo[i];

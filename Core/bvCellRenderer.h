@@ -354,13 +354,6 @@ public:
       this->Order.swap(live);
     }
   }
-  void Clear()
-  {
-    this->Faces.clear();
-    this->Order.clear();
-    this->Total = 0;
-  }
-  size_t Size() const { return this->Faces.size(); }
 
 private:
   struct Entry
@@ -864,23 +857,10 @@ private:
   /// Bezier control points of the piece [t0, t1] of the cubic p, by two de Casteljau splits.
   static void CubicPiece(const double p[4], double t0, double t1, double out[4])
   {
-    auto split = [](const double* a, double t, double* lo, double* hi)
-    {
-      const double a01 = a[0] + t * (a[1] - a[0]), a12 = a[1] + t * (a[2] - a[1]),
-                   a23 = a[2] + t * (a[3] - a[2]);
-      const double a012 = a01 + t * (a12 - a01), a123 = a12 + t * (a23 - a12);
-      const double m = a012 + t * (a123 - a012);
-      const double l[4] = { a[0], a01, a012, m }, h[4] = { m, a123, a23, a[3] };
-      for (int i = 0; i < 4; ++i)
-      {
-        lo[i] = l[i];
-        hi[i] = h[i];
-      }
-    };
     double lower[4], upper[4];
-    split(p, t1, lower, upper); // [0, t1]
+    SplitCubic(p, t1, lower, upper); // [0, t1]
     if (t0 > 0.0 && t1 > 0.0)
-      split(lower, t0 / t1, upper, out); // its [t0 / t1, 1]
+      SplitCubic(lower, t0 / t1, upper, out); // its [t0 / t1, 1]
     else
       std::copy(lower, lower + 4, out);
   }
@@ -1120,8 +1100,6 @@ private:
       this->TiledPatch(frame, cnet, fn, box, raster);
     if (keep)
       this->Shared.Keep(key);
-    else if (shareIn)
-      this->Shared.Begin(); // the list of a face too large is dropped
   }
 
   /**
