@@ -59,6 +59,21 @@ bv::TransferFunctionTable Constant(double alpha)
   return tf;
 }
 
+// A colour ramp over [0, 1] (red up, blue down, green constant) at constant opacity.
+bv::TransferFunctionTable Ramp(float green, float alpha)
+{
+  bv::TransferFunctionTable tf;
+  tf.Build(64, 0.0, 1.0,
+    [green, alpha](double s, float c[4])
+    {
+      c[0] = float(s);
+      c[1] = green;
+      c[2] = float(1.0 - s);
+      c[3] = alpha;
+    });
+  return tf;
+}
+
 // Renders the slab's cells through renderer, the top layer first (the eye is above) or, with
 // backToFront, last; node gives the nodes' channels.
 template <typename NodeFn>
@@ -263,15 +278,7 @@ void TestSingleCell()
 // by both of its cells, also when the store is too small and drops faces or keeps none.
 void TestSharedFaces()
 {
-  bv::TransferFunctionTable tf;
-  tf.Build(64, 0.0, 1.0,
-    [](double s, float c[4])
-    {
-      c[0] = float(s);
-      c[1] = 0.3f;
-      c[2] = float(1.0 - s);
-      c[3] = 0.4f;
-    });
+  const bv::TransferFunctionTable tf = Ramp(0.3f, 0.4f);
   auto node = [](int i, int j, int k, int ch)
   { return ch < 3 ? bvtest::SlabNode(i, j, k, ch) : bvtest::SlabNode(i, j, k, 0); };
   bv::Frame frames[4];
@@ -338,15 +345,7 @@ void TestDeferred()
 {
   auto node = [](int i, int j, int k, int ch)
   { return ch < 3 ? bvtest::SlabNode(i, j, k, ch) : bvtest::SlabNode(i, j, k, 2) / L; };
-  bv::TransferFunctionTable tf;
-  tf.Build(64, 0.0, 1.0,
-    [](double s, float c[4])
-    {
-      c[0] = float(s);
-      c[1] = 0.2f;
-      c[2] = float(1.0 - s);
-      c[3] = 0.8f;
-    });
+  const bv::TransferFunctionTable tf = Ramp(0.2f, 0.8f);
   bv::RenderSettings settings;
   settings.UnitDistance = UnitDistance;
   // defer: < 0 directly, 0 deferred, > 0 deferred keeping at most that many fragments.
