@@ -14,13 +14,14 @@
  * - orient: the parametric axis most along the view ray becomes w (the sheet axis), sheets are
  *   visited from the viewer away;
  * - step counts per axis from the projected length of the control polygons (an upper bound on
- *   the curves' screen length by the convex hull) times the step scale, for the faces; the
- *   sheets take fewer where the cell is flat: the count keeping chords within tolerance of the
- *   curves (Flatness: Wang's bound on second differences in pixels and in data, and the clip
- *   w's variation), when smaller; the sheet count also follows the data's variation across the
- *   sheets, so a cell seen along w keeps its depth resolution; the counts are capped at
- *   MaxSteps across the part of the cell within the image: a cell larger than the image gets
- *   proportionally more steps within its faces and sheets, tessellated in tiles of which only
+ *   the curves' screen length by the convex hull) times the step scale, or fewer where the
+ *   cell is flat: the count keeping chords within tolerance of the curves (Flatness: Wang's
+ *   bound on second differences in pixels and in data, and the clip w's variation), when
+ *   smaller; a face's edges take their own counts and are stitched to its lattice, so that
+ *   faces meeting at an edge agree on it (RenderFace); the sheet count also follows the data's
+ * variation across the sheets, so a cell seen along w keeps its depth resolution; the counts are
+ * capped at MaxSteps across the part of the cell within the image: a cell larger than the image
+ * gets proportionally more steps within its faces and sheets, tessellated in tiles of which only
  *   those over the rectangle are computed, so the density on screen survives any zoom and the
  *   work is bounded by the pixels covered;
  * - each sheet is a mesh of micro-quads between its vertices (forward differences; direct
@@ -243,19 +244,21 @@ public:
   struct Key
   {
     double Net[16][5];
-    int Steps[2];
+    int Steps[3]; // the lattice, and 1 where the edges are stitched to it (zipped)
     int Rect[4];
     int Size[2];
     double Near = 0.0; // the near plane decides which vertices are valid
     uint64_t Hash = 0;
     template <int NF>
-    void Set(const double (*net)[NF], const int fn[2], const PixelRect& r, const Frame& frame)
+    void Set(
+      const double (*net)[NF], const int fn[2], bool zipped, const PixelRect& r, const Frame& frame)
     {
       for (int i = 0; i < 16; ++i)
         for (int ch = 0; ch < 5; ++ch)
           this->Net[i][ch] = net[i][ch];
       this->Steps[0] = fn[0];
       this->Steps[1] = fn[1];
+      this->Steps[2] = zipped ? 1 : 0;
       this->Rect[0] = r.X0;
       this->Rect[1] = r.Y0;
       this->Rect[2] = r.X1;
@@ -485,7 +488,7 @@ public:
           for (int i = 0; i < 3; ++i)
           {
             const double* p00 = oc + NC * (i + 4 * j + 16 * k);
-            Twist(p00, p00 + NC, p00 + 4 * NC, p00 + 5 * NC, curv, dcurv);
+            Twist(p00, p00 + NC, p00 + 4 * NC, p00 + 5 * NC, 0, 1, curv, dcurv);
           }
       for (int i = 0; i < 64; ++i)
       {
@@ -512,11 +515,16 @@ public:
     const int bw = box.X1 - box.X0, bh = box.Y1 - box.Y0;
     const size_t area = static_cast<size_t>(bw) * bh;
     const float inf = std::numeric_limits<float>::infinity();
-    this->Entry.assign(area, Hit{ inf, 0.f, 0.f });
-    this->Exit.assign(area, Hit{ -inf, 0.f, 0.f });
-    this->Prev.assign(area, Hit{ std::numeric_limits<float>::quiet_NaN(), 0.f, 0.f });
-    this->Stamp.assign(area, -1);
+    // Only the face hit counts are cleared: the rest of a pixel's state is set at its first
+    // face hit, and read only where there is one.
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    this->Entry.resize(area);
+    this->Exit.resize(area);
+    this->Prev.resize(area);
+    this->Stamp.resize(area);
     this->FaceHits.resize(4 * area);
+    this->GapStart.resize(area);
+    this->GapEnd.resize(area);
     this->FaceHitCount.assign(area, 0);
     auto local = [&](int x, int y) { return static_cast<size_t>(y - box.Y0) * bw + (x - box.X0); };
 
@@ -527,16 +535,22 @@ public:
     const bool share = settings.ShareFaces && settings.Opacity != OpacityMode::PerLayer;
     for (int face = 0; face < 6; ++face)
     {
-      this->RenderFace(frame, oc, face / 2, (face % 2) * 3, scale, maxSteps, allInFront, box,
-        share ? &clip : nullptr,
+      this->RenderFace(frame, oc, face / 2, (face % 2) * 3, scale, maxSteps, allInFront,
+        settings.AdaptiveSteps ? range : -1.0, box, share ? &clip : nullptr,
         [&](int x, int y, float d, float s, float wp)
         {
           const size_t l = local(x, y);
-          if (d < this->Entry[l].D)
-            this->Entry[l] = Hit{ d, s, wp };
-          if (d > this->Exit[l].D)
-            this->Exit[l] = Hit{ d, s, wp };
           uint8_t& n = this->FaceHitCount[l];
+          if (n == 0)
+          {
+            this->Entry[l] = this->Exit[l] = Hit{ d, s, wp };
+            this->Prev[l] = this->GapStart[l] = Hit{ nan, 0.f, 0.f };
+            this->Stamp[l] = -1;
+          }
+          else if (d < this->Entry[l].D)
+            this->Entry[l] = Hit{ d, s, wp };
+          else if (d > this->Exit[l].D)
+            this->Exit[l] = Hit{ d, s, wp };
           if (n < 4)
             this->FaceHits[4 * l + n] = Hit{ d, s, wp };
           n = static_cast<uint8_t>(std::min(n + 1, 5));
@@ -547,17 +561,19 @@ public:
     // third is outside the cell. Two hits closer than 2% of the span may be one edge hit by
     // the tessellations of both its faces: with both pairs that close (an entry and an exit,
     // each through an edge) the pixel is a plain entry and exit; with one of them (a ray
-    // grazing a wall clips a corner of the cell on its way in or out) the gap stays.
-    this->GapStart.assign(area, Hit{ std::numeric_limits<float>::quiet_NaN(), 0.f, 0.f });
-    this->GapEnd.resize(area);
+    // grazing a wall clips a corner of the cell on its way in or out) the gap stays. Where
+    // the faces go by flatness they are stitched along their edges (RenderFace): an edge is
+    // never hit twice, and four hits are always two passages through the cell (a ray passing
+    // two of its edges clips two corners).
+    const bool stitched = settings.AdaptiveSteps && allInFront;
     for (size_t l = 0; l < area; ++l)
     {
       if (this->FaceHitCount[l] != 4)
         continue;
       Hit* h = &this->FaceHits[4 * l];
       std::sort(h, h + 4, [](const Hit& a, const Hit& b) { return a.D < b.D; });
-      const float min = 0.02f * (h[3].D - h[0].D);
-      if (h[2].D - h[1].D > min && std::max(h[1].D - h[0].D, h[3].D - h[2].D) > min)
+      const float min = stitched ? 0.f : 0.02f * (h[3].D - h[0].D);
+      if (h[2].D - h[1].D > min && (stitched || std::max(h[1].D - h[0].D, h[3].D - h[2].D) > min))
       {
         this->GapStart[l] = h[1];
         this->GapEnd[l] = h[2];
@@ -588,6 +604,9 @@ public:
       return [&, r](int x, int y, float d, float s, float wq)
       {
         const size_t l = local(x, y);
+        uint8_t& faces = this->FaceHitCount[l];
+        if (faces == 0)
+          return; // outside the cell's faces (a sliver of the tessellation)
         if (this->Stamp[l] == r)
         {
           ++stats.Redundant;
@@ -595,7 +614,6 @@ public:
         }
         this->Stamp[l] = r;
         const Hit hit{ d, s, wq };
-        uint8_t& faces = this->FaceHitCount[l];
         Hit& exit = this->Exit[l];
         Hit& prev = this->Prev[l];
         if (faces == 1 || faces == OpenExit)
@@ -660,9 +678,9 @@ public:
       for (int x = box.X0; x < box.X1; ++x)
       {
         const size_t l = local(x, y);
-        const Hit& exit = this->Exit[l];
-        if (!(exit.D > -inf))
+        if (this->FaceHitCount[l] == 0)
           continue;
+        const Hit& exit = this->Exit[l];
         Hit prev = this->Prev[l];
         if (std::isnan(prev.D))
           prev = this->Entry[l];
@@ -826,13 +844,27 @@ private:
     return true;
   }
 
-  /// Cubic Bernstein weights at t = i / n, i = i0..i1: out[4 (i - i0) + k].
+  /**
+   * Cubic Bernstein weights at t = i / n, i = i0..i1: out[4 (i - i0) + k]. Those past the middle
+   * are the mirror images of those before it (B_k(1 - t) = B_(3-k)(t)) bit for bit, so that a
+   * curve evaluated with them in one direction or the other gives the same points (FaceTile).
+   */
   static void Basis(int n, int i0, int i1, std::vector<double>& out)
   {
     out.resize(4 * static_cast<size_t>(i1 - i0 + 1));
-    double derivative[4];
+    double b[4], derivative[4];
     for (int i = i0; i <= i1; ++i)
-      CubicBasis(static_cast<double>(i) / n, &out[4 * static_cast<size_t>(i - i0)], derivative);
+    {
+      double* o = &out[4 * static_cast<size_t>(i - i0)];
+      if (2 * i <= n)
+        CubicBasis(static_cast<double>(i) / n, o, derivative);
+      else
+      {
+        CubicBasis(static_cast<double>(n - i) / n, b, derivative);
+        for (int k = 0; k < 4; ++k)
+          o[k] = b[3 - k];
+      }
+    }
   }
 
   /// Lattice steps along a direction at most, for a cell that covers all of the image.
@@ -893,6 +925,7 @@ private:
     int I0, I1, J0, J1;
   };
   std::vector<Tile> TileStack;
+  std::vector<RasterVertex> ZipOuter, ZipInner;
 
   /// Screen distance in pixels between two control points (screen x, y in channels 6-7).
   static double ScreenDistance(const double* a, const double* b)
@@ -912,6 +945,12 @@ private:
 
   /// Chords of a cubic stay within this many pixels of its projection, and ...
   static constexpr double PixelTolerance = 0.2;
+  /// The faces' chords (RenderFace) stay within this many pixels: a face seen edge-on is the
+  /// silhouette of its cell, and rays grazing it have long paths (measured at 512^2 against
+  /// the reference, Step Scale 1, torus / blunt fin tricubic: 0.2 px 62.4 / 69.7 dB, 0.05 px
+  /// 67.3 / 71.0 dB, 0.02 px 68.7 / 71.6 dB; one step per pixel 69.4 / 72.1 dB; the blunt fin's
+  /// frame costs 5.81 / 5.87 / 6.07 G instructions, 6.8 G at one step per pixel).
+  static constexpr double FacePixelTolerance = 0.05;
   /// ... within this fraction of the transfer function's range of its data, ...
   static constexpr double DataTolerance = 1.0 / 2048.0;
   /// ... and a step's clip w varies by at most this fraction (screen-linear interpolation).
@@ -929,9 +968,10 @@ private:
    * deviates at most h^2 max|f''| / 8 and |f''| <= 6 M); wRatio is the largest over the
    * smallest clip w of the control points (perspective).
    */
-  static double Flatness(double curv, double dcurv, double wRatio, double range)
+  static double Flatness(
+    double curv, double dcurv, double wRatio, double range, double pixels = PixelTolerance)
   {
-    const double geometry = std::sqrt(0.75 * curv / PixelTolerance);
+    const double geometry = std::sqrt(0.75 * curv / pixels);
     const double data = range > 0.0 ? std::sqrt(0.75 * dcurv / (DataTolerance * range)) : 0.0;
     const double perspective = (wRatio - 1.0) / PerspectiveTolerance;
     return std::max({ geometry, data, perspective });
@@ -947,16 +987,16 @@ private:
     dcurv = std::max(dcurv, std::fabs(a[4] - 2.0 * b[4] + c[4]));
   }
 
-  /// Raises the first two directions' curvatures to 3 x the twist of the net's quad p00, p10,
+  /// Raises the curvatures of directions d0 and d1 to 3 x the twist of the net's quad p00, p10,
   /// p01, p11 (the mixed derivative of a bicubic is 9 x its twists, its chords' error 1/4 of
   /// that per unit step in both directions, against 3/4 M along one); curv2 squared.
   static void Twist(const double* p00, const double* p10, const double* p01, const double* p11,
-    double* curv2, double* dcurv)
+    int d0, int d1, double* curv2, double* dcurv)
   {
     const double x = p00[6] - p10[6] - p01[6] + p11[6], y = p00[7] - p10[7] - p01[7] + p11[7];
     const double t2 = 9.0 * (x * x + y * y);
     const double d = 3.0 * std::fabs(p00[4] - p10[4] - p01[4] + p11[4]);
-    for (int dir = 0; dir < 2; ++dir)
+    for (int dir : { d0, d1 })
     {
       curv2[dir] = std::max(curv2[dir], t2);
       dcurv[dir] = std::max(dcurv[dir], d);
@@ -969,18 +1009,28 @@ private:
    * symmetries of the 4 x 4 net, the one whose first corner is lexicographically smallest in
    * clip space, then whose second corner precedes its third), and the step counts come from
    * the face alone: two cells sharing the face, whatever their orientation, produce the same
-   * vertices and triangles bit for bit. Faces keep one step per pixel of their control
-   * polygons where the sheets go by flatness (AdaptiveSteps): two faces of a cell meeting at
-   * an edge tessellate it differently, and the sliver between their chords, rays through
-   * which miss an entry or an exit, must stay far below a pixel (at 0.02 pixels of chord
-   * error, 2 pixels in 3364 of the slab tests were off their closed form by up to 20%).
-   * A face of more than TileSteps steps along a direction
-   * (in front of the near plane) is tessellated in tiles of the same lattice, and tiles whose
+   * vertices and triangles bit for bit. Without flatness (range < 0, or a cell reaching behind
+   * the near plane) the lattice has one step per pixel of the face's control polygons, and two
+   * faces of a cell meeting at an edge may tessellate it differently (a sliver between their
+   * chords, rays through which miss an entry or an exit; at one step per pixel it is far below
+   * a pixel). With flatness the lattice takes fewer steps where the face is flat (its rows'
+   * second differences and twists, FacePixelTolerance), and each edge its own count from its
+   * four control points alone (EdgeSteps): the edge's vertices are then the same bit for bit in
+   * every face meeting there, in this cell and its neighbours, and strips stitch them to the
+   * lattice's inner vertices (ZipEdge), so the cell's faces are watertight. (Tried and
+   * dropped: lattices by flatness from each face alone leave a cell's edges disagreeing, 2
+   * pixels in 3364 of the slab tests off their closed form by up to 20% at 0.02 pixels of chord
+   * error; counts per cell along each axis make a cell's edges agree but not a face shared by
+   * two cells, and a face seen edge-on turns any difference of its two tessellations into a
+   * large one in depth: 45 pixels in 3364 off by up to 8%.) A flat face whose edges are single
+   * chords is one quad.
+   * A lattice of more than TileSteps steps along a direction (in front of the near plane) is
+   * tessellated in tiles, and tiles whose
    * piece of the face lies outside box (by its control points' convex hull) are skipped.
    */
   template <typename Fragment>
   void RenderFace(const Frame& frame, const double* oc, int axis, int index, double scale,
-    int maxSteps, bool allInFront, const PixelRect& box, const PixelRect* shareIn,
+    int maxSteps, bool allInFront, double range, const PixelRect& box, const PixelRect* shareIn,
     Fragment&& fragment)
   {
     // Face net f(a, b), a, b in 0..3, as indices into oc.
@@ -1036,26 +1086,70 @@ private:
     for (int b = 0; b < 4; ++b)
       for (int a = 0; a < 4; ++a)
         best[a + 4 * b] = mapped(bestSym, a, b);
-    // Step counts from the face's own control polygons.
-    double len[2] = { 0, 0 };
+    // Step counts from the face's own control polygons (one step per pixel), or fewer where
+    // it is flat (range >= 0, in front of the viewer): then its edges take their own counts
+    // (EdgeSteps) and are stitched to the lattice's inner vertices (ZipEdge).
+    bool zipped = range >= 0.0 && allInFront;
+    const bool flatness = zipped;
+    double len[2] = { 0, 0 }, curv[2] = { 0, 0 }, dcurv[2] = { 0, 0 };
     if (allInFront)
       for (int dir = 0; dir < 2; ++dir)
         for (int j = 0; j < 4; ++j)
         {
           double s = 0.0;
+          const double* pts[4];
+          for (int i = 0; i < 4; ++i)
+            pts[i] = oc + NC * best[dir == 0 ? i + 4 * j : j + 4 * i];
           for (int i = 0; i < 3; ++i)
-          {
-            const double* p = oc + NC * best[dir == 0 ? i + 4 * j : j + 4 * i];
-            const double* q = oc + NC * best[dir == 0 ? i + 1 + 4 * j : j + 4 * (i + 1)];
-            s += ScreenDistance(p, q);
-          }
+            s += ScreenDistance(pts[i], pts[i + 1]);
           len[dir] = std::max(len[dir], s);
+          if (flatness)
+            for (int i = 0; i < 2; ++i)
+              SecondDifference(pts[i], pts[i + 1], pts[i + 2], curv[dir], dcurv[dir]);
         }
     int fn[2];
     const double diag = frame.Diagonal();
     for (int dir = 0; dir < 2; ++dir)
       fn[dir] = StepCount(
         len[dir] * scale, allInFront ? StepCap(len[dir], diag, maxSteps) : maxSteps, allInFront);
+    int edgeSteps[4] = { 0, 0, 0, 0 };
+    if (flatness)
+    {
+      double w0 = std::numeric_limits<double>::infinity(), w1 = 0.0;
+      for (int i = 0; i < 16; ++i)
+      {
+        w0 = std::min(w0, oc[NC * best[i] + 2]);
+        w1 = std::max(w1, oc[NC * best[i] + 2]);
+      }
+      for (int b = 0; b < 3; ++b)
+        for (int a = 0; a < 3; ++a)
+        {
+          const double* p00 = oc + NC * best[a + 4 * b];
+          Twist(p00, oc + NC * best[a + 1 + 4 * b], oc + NC * best[a + 4 * b + 4],
+            oc + NC * best[a + 5 + 4 * b], 0, 1, curv, dcurv);
+        }
+      for (int dir = 0; dir < 2; ++dir)
+        fn[dir] = std::min(fn[dir],
+          StepCount(
+            scale * Flatness(std::sqrt(curv[dir]), dcurv[dir], w1 / w0, range, FacePixelTolerance),
+            StepCap(len[dir], diag, maxSteps), true));
+      int edgeMax = 0;
+      for (int e = 0; e < 4; ++e)
+      {
+        const double* pts[4];
+        for (int k = 0; k < 4; ++k)
+          pts[k] = oc + NC * best[EdgeFirst[e] + k * EdgeStride[e]];
+        edgeSteps[e] = EdgeSteps(pts, scale, diag, maxSteps, range);
+        edgeMax = std::max(edgeMax, edgeSteps[e]);
+      }
+      // A flat face whose edges are single chords is one quad between its corners; otherwise
+      // at least 2 steps, for the lattice's inner vertices to which the edges are stitched.
+      if (fn[0] == 1 && fn[1] == 1 && edgeMax == 1)
+        zipped = false;
+      else
+        for (int dir = 0; dir < 2; ++dir)
+          fn[dir] = std::max(fn[dir], 2);
+    }
     double cnet[16][NF];
     for (int i = 0; i < 16; ++i)
       for (int ch = 0; ch < NF; ++ch)
@@ -1066,7 +1160,7 @@ private:
       shareIn = nullptr;
     if (shareIn)
     {
-      key.Set(cnet, fn, *shareIn, frame);
+      key.Set(cnet, fn, zipped, *shareIn, frame);
       if (const std::vector<SharedFaces::Fragment>* kept = this->Shared.Find(key))
       {
         // The neighbour's fragments: the same pixels, depths and data bit for bit. They lie
@@ -1094,12 +1188,145 @@ private:
       }
       fragment(x, y, d, s, wp);
     };
-    if (!allInFront || (fn[0] <= TileSteps && fn[1] <= TileSteps))
+    if (zipped)
+    {
+      // The inner lattice [1, fn - 1]^2, then the four strips between it and the edges.
+      const Tile inner{ 1, fn[0] - 1, 1, fn[1] - 1 };
+      // Untiled, the strips take the inner lattice's vertices from its mesh.
+      const bool untiled = fn[0] <= TileSteps + 2 && fn[1] <= TileSteps + 2;
+      if (untiled)
+        this->FaceTile(frame, cnet, fn, inner.I0, inner.I1, inner.J0, inner.J1, box, raster);
+      else
+        this->TiledPatch(frame, cnet, fn, inner, box, raster);
+      for (int e = 0; e < 4; ++e)
+        this->ZipEdge(frame, cnet, fn, e, edgeSteps[e], untiled, box, raster);
+    }
+    else if (!allInFront || (fn[0] <= TileSteps && fn[1] <= TileSteps))
       this->FaceTile(frame, cnet, fn, 0, fn[0], 0, fn[1], box, raster);
     else
-      this->TiledPatch(frame, cnet, fn, box, raster);
+      this->TiledPatch(frame, cnet, fn, Tile{ 0, fn[0], 0, fn[1] }, box, raster);
     if (keep)
       this->Shared.Keep(key);
+  }
+
+  /// The net's edges: e = 0, 1 the rows b = 0, 3 (along a), e = 2, 3 the columns a = 0, 3
+  /// (along b), as the first index and the stride of their four control points.
+  static constexpr int EdgeFirst[4] = { 0, 12, 0, 3 };
+  static constexpr int EdgeStride[4] = { 1, 1, 4, 4 };
+
+  /**
+   * Steps along a face's edge from its four control points alone (oc channels), in either
+   * order with the same result: so every face meeting at the edge, in this cell or its
+   * neighbours, tessellates it alike. One step per pixel of the control polygon, or fewer
+   * where it is flat (Flatness), at least 1.
+   */
+  static int EdgeSteps(
+    const double* const pts[4], double scale, double diag, int maxSteps, double range)
+  {
+    const double len = (ScreenDistance(pts[0], pts[1]) + ScreenDistance(pts[2], pts[3])) +
+      ScreenDistance(pts[1], pts[2]);
+    double curv = 0.0, dcurv = 0.0;
+    SecondDifference(pts[0], pts[1], pts[2], curv, dcurv);
+    SecondDifference(pts[1], pts[2], pts[3], curv, dcurv);
+    const double w0 = std::min(std::min(pts[0][2], pts[3][2]), std::min(pts[1][2], pts[2][2]));
+    const double w1 = std::max(std::max(pts[0][2], pts[3][2]), std::max(pts[1][2], pts[2][2]));
+    return StepCount(
+      std::min(
+        len * scale, scale * Flatness(std::sqrt(curv), dcurv, w1 / w0, range, FacePixelTolerance)),
+      StepCap(len, diag, maxSteps), true);
+  }
+
+  /// The vertex (p, q) of the lattice fn over the net, from the Bernstein weights wa (of p)
+  /// and wb (of q): the arithmetic of FaceTile, so that the vertices it shares with a strip
+  /// (ZipEdge) are the same bit for bit.
+  static void LatticeRow(const double (*cnet)[NF], const double* wb, double row[4][NF])
+  {
+    for (int a = 0; a < 4; ++a)
+      for (int ch = 0; ch < NF; ++ch)
+        row[a][ch] = (wb[0] * cnet[a][ch] + wb[3] * cnet[a + 12][ch]) +
+          (wb[1] * cnet[a + 4][ch] + wb[2] * cnet[a + 8][ch]);
+  }
+  static void RowPoint(const double (*row)[NF], const double* wa, double val[NF])
+  {
+    for (int ch = 0; ch < NF; ++ch)
+      val[ch] =
+        (wa[0] * row[0][ch] + wa[3] * row[3][ch]) + (wa[1] * row[1][ch] + wa[2] * row[2][ch]);
+  }
+
+  /**
+   * Scan-converts the strip between edge e of the net (its own steps n, EdgeSteps) and the
+   * lattice's inner row or column next to it (fn[dir] - 1 vertices, dir the edge's direction),
+   * zipped by parameter: each triangle joins two consecutive vertices of one side to the
+   * current vertex of the other, advancing the side whose next parameter comes first. The
+   * strips' ends are the diagonals from the corners to the inner lattice's corners, shared
+   * with the neighbouring strips; the edge's vertices depend on its control points alone
+   * (symmetric weights, Basis), so faces meeting there are stitched without cracks.
+   */
+  template <typename Fragment>
+  void ZipEdge(const Frame& frame, const double (*cnet)[NF], const int fn[2], int e, int n,
+    bool innerMesh, const PixelRect& box, Fragment&& fragment)
+  {
+    const int dir = e < 2 ? 0 : 1;
+    const int m = fn[dir];          // the inner side: parameters 1..m - 1 of m
+    const int across = fn[1 - dir]; // the inner row's index across: 1 or across - 1
+    const int at = (e % 2 == 0) ? 1 : across - 1;
+    std::vector<RasterVertex>& outer = this->ZipOuter;
+    std::vector<RasterVertex>& inner = this->ZipInner;
+    outer.resize(static_cast<size_t>(n) + 1);
+    inner.resize(static_cast<size_t>(m) + 1);
+    Basis(n, 0, n, this->Bases[0]);
+    const double* pts[4];
+    for (int k = 0; k < 4; ++k)
+      pts[k] = cnet[EdgeFirst[e] + k * EdgeStride[e]];
+    for (int i = 0; i <= n; ++i)
+    {
+      const double* w = &this->Bases[0][4 * static_cast<size_t>(i)];
+      double val[NF];
+      for (int ch = 0; ch < NF; ++ch)
+        val[ch] = (w[0] * pts[0][ch] + w[3] * pts[3][ch]) + (w[1] * pts[1][ch] + w[2] * pts[2][ch]);
+      this->Project(frame, val, static_cast<float>(val[5]), outer[i]);
+    }
+    // The inner side: from the inner lattice's mesh (FaceTile over [1, fn - 1]^2), or
+    // evaluated as FaceTile evaluates those vertices: row q first, then the point p.
+    const int np = fn[0] - 1;
+    if (innerMesh)
+      for (int i = 1; i < m; ++i)
+        inner[i] = this->Mesh[dir == 0 ? static_cast<size_t>(at - 1) * np + (i - 1)
+                                       : static_cast<size_t>(i - 1) * np + (at - 1)];
+    else
+    {
+      Basis(fn[0], dir == 0 ? 1 : at, dir == 0 ? m - 1 : at, this->Bases[0]);
+      Basis(fn[1], dir == 0 ? at : 1, dir == 0 ? at : m - 1, this->Bases[1]);
+    }
+    double row[4][NF];
+    if (dir == 0 && !innerMesh)
+      LatticeRow(cnet, this->Bases[1].data(), row);
+    for (int i = 1; i < m && !innerMesh; ++i)
+    {
+      double val[NF];
+      if (dir == 1)
+        LatticeRow(cnet, &this->Bases[1][4 * static_cast<size_t>(i - 1)], row);
+      RowPoint(row,
+        dir == 0 ? &this->Bases[0][4 * static_cast<size_t>(i - 1)] : this->Bases[0].data(), val);
+      this->Project(frame, val, static_cast<float>(val[5]), inner[i]);
+    }
+    int i = 0, j = 1;
+    while (i < n || j < m - 1)
+    {
+      // Advance the outer side when its next parameter (i + 1) / n comes no later than the
+      // inner side's (j + 1) / m (exact, in integers).
+      const bool advanceOuter = j == m - 1 || (i < n && int64_t(i + 1) * m <= int64_t(j + 1) * n);
+      if (advanceOuter)
+      {
+        RasterizeTriangle(outer[i], outer[i + 1], inner[j], box, fragment);
+        ++i;
+      }
+      else
+      {
+        RasterizeTriangle(outer[i], inner[j + 1], inner[j], box, fragment);
+        ++j;
+      }
+    }
   }
 
   /**
@@ -1113,10 +1340,10 @@ private:
    */
   template <typename Fragment>
   long long TiledPatch(const Frame& frame, const double (*net)[NF], const int fn[2],
-    const PixelRect& box, Fragment&& fragment)
+    const Tile& lattice, const PixelRect& box, Fragment&& fragment)
   {
     long long vertices = 0;
-    this->TileStack.assign(1, Tile{ 0, fn[0], 0, fn[1] });
+    this->TileStack.assign(1, lattice);
     while (!this->TileStack.empty())
     {
       const Tile t = this->TileStack.back();
@@ -1179,18 +1406,11 @@ private:
     for (int q = q0; q <= q1; ++q)
     {
       double row[4][NF];
-      const double* wb = &this->Bases[1][4 * static_cast<size_t>(q - q0)];
-      for (int a = 0; a < 4; ++a)
-        for (int ch = 0; ch < NF; ++ch)
-          row[a][ch] = wb[0] * cnet[a][ch] + wb[1] * cnet[a + 4][ch] + wb[2] * cnet[a + 8][ch] +
-            wb[3] * cnet[a + 12][ch];
+      LatticeRow(cnet, &this->Bases[1][4 * static_cast<size_t>(q - q0)], row);
       for (int p = p0; p <= p1; ++p)
       {
-        const double* wa = &this->Bases[0][4 * static_cast<size_t>(p - p0)];
         double val[NF];
-        for (int ch = 0; ch < NF; ++ch)
-          val[ch] =
-            wa[0] * row[0][ch] + wa[1] * row[1][ch] + wa[2] * row[2][ch] + wa[3] * row[3][ch];
+        RowPoint(row, &this->Bases[0][4 * static_cast<size_t>(p - p0)], val);
         this->Project(frame, val, static_cast<float>(val[5]),
           this->Mesh[static_cast<size_t>(q - q0) * np + (p - p0)]);
       }
@@ -1228,7 +1448,8 @@ private:
         stats.Samples += static_cast<long long>(this->Mesh.size());
       }
       else
-        stats.Samples += this->TiledPatch(frame, sheet, n, box, sheetFragment(r));
+        stats.Samples +=
+          this->TiledPatch(frame, sheet, n, Tile{ 0, nu, 0, nv }, box, sheetFragment(r));
     }
   }
 

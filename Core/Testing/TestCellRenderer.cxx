@@ -340,7 +340,12 @@ void TestEarlyTermination()
 // colour ramp over it: the fragments sorted per pixel come in the order direct compositing of
 // the cells front to back uses, so the image is the same bit for bit, with the cells given back
 // to front, and with them front to back while the fragment store overflows and composites in
-// batches. Direct compositing back to front is not (the check can fail).
+// batches. Direct compositing back to front is not (the check can fail). One step per pixel
+// (no AdaptiveSteps): the slab's inner faces across x and y are vertical curtains, edge-on in
+// this parallel view, and a face whose edges are stitched to a coarser or finer lattice
+// (RenderFace's zipped strips) has triangles across its curtain's curve there, which a ray
+// crosses twice; the two cells' segments then interleave along it, so that the order of the
+// cells in a layer is no longer the order along those rays (the intervals stay disjoint).
 void TestDeferred()
 {
   auto node = [](int i, int j, int k, int ch)
@@ -348,6 +353,7 @@ void TestDeferred()
   const bv::TransferFunctionTable tf = Ramp(0.2f, 0.8f);
   bv::RenderSettings settings;
   settings.UnitDistance = UnitDistance;
+  settings.AdaptiveSteps = false;
   // defer: < 0 directly, 0 deferred, > 0 deferred keeping at most that many fragments.
   auto render = [&](bv::Frame& frame, bv::RenderStatistics& stats, int defer, bool backToFront)
   {
