@@ -46,11 +46,16 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstdint>
 #include <exception>
 #include <memory>
+#include <mutex>
 #include <string>
+#include <thread>
 #include <type_traits>
 #include <unordered_map>
 #include <vector>
@@ -1119,7 +1124,7 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
   const double beta = this->Tension;
   const bool limit = this->UseMonotoneLimiter != 0;
   const vtkIdType ncells = in.NumberOfCells();
-  bool aborted = false; // set between chunks, on this thread
+  bool aborted = false; // set on this thread, while the workers composite
   long long overflows = 0;
 
   vtkBezierVolumeThreads::Run(this->NumberOfThreads,
@@ -1159,20 +1164,21 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
       this->SortTime = Milliseconds(t1);
       this->UpdateProgress(0.2);
 
-      // Compositing: screen bands (one per thread, split by the cells' row coverage), each
-      // visiting the cells in visibility order; chunks of the order between progress updates.
+      // Compositing: screen bands (split by the cells' row coverage), each visiting the cells
+      // in visibility order.
       const double t2 = vtkTimerLog::GetUniversalTime();
       const int threads = std::max(1, vtkSMPTools::GetEstimatedNumberOfThreads());
       const int H = frame.Height;
-      // One band per thread balances poorly: a chunk of the visibility order is spatially
-      // clustered, so at the chunk's end one thread waits. Where cells are small against the
-      // image, four bands per thread (taken dynamically) cost little duplicated work.
+      // The row coverage only estimates the work: where cells are small against the image,
+      // up to BandsPerThread bands per thread (taken as threads come free) balance it better
+      // at little duplicated work (a cell across a cut is rendered in both bands).
       double meanHeight = 0.0;
       for (int64_t c : in.Order)
         meanHeight += in.Box[c].Y1 - in.Box[c].Y0;
       meanHeight /= std::max<size_t>(in.Order.size(), 1);
       int perThread = 1;
-      while (perThread < 4 && meanHeight * 8.0 * perThread * 2 * threads < H)
+      constexpr int BandsPerThread = 4;
+      while (perThread < BandsPerThread && meanHeight * 8.0 * perThread * 2 * threads < H)
         perThread *= 2;
       int bands = std::max(1, std::min(threads * perThread, H / 8));
       std::vector<int> cuts{ 0 };
@@ -1209,50 +1215,132 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
       std::vector<bv::RenderStatistics> stats(static_cast<size_t>(bands));
       std::vector<std::vector<double>> scratches(static_cast<size_t>(bands));
       const size_t count = in.Order.size();
-      const size_t chunks = std::max<size_t>(1, std::min<size_t>(20, count / 64));
-      for (size_t chunk = 0; chunk < chunks && !aborted; ++chunk)
+      // The bands are taken by worker threads as they come free, each band visiting the whole
+      // order; this thread meanwhile reports progress and polls for an abort. (Chunks of the
+      // order with a barrier between them, for progress, left threads waiting at every chunk's
+      // end: a chunk is spatially clustered, and its work falls mostly in one band.)
+      // Progress in Steps steps of the bands' visits; the workers run at most two steps ahead
+      // of the step this thread has reported (so an abort takes effect within them).
+      constexpr size_t Steps = 20;
+      const size_t all = std::max<size_t>(count * static_cast<size_t>(bands), 1);
+      std::atomic<int> nextBand{ 0 };
+      std::atomic<size_t> visited{ 0 }, allowed{ 2 * all / Steps };
+      std::atomic<bool> stop{ false };
+      std::mutex lock;
+      std::condition_variable wake; // this thread: a step done, or a worker finished
+      std::condition_variable gate; // the workers: allowed raised, or stop
+      int running = 0;
+      std::exception_ptr failure;
+      auto advance = [&](size_t n)
       {
-        const size_t begin = count * chunk / chunks, end = count * (chunk + 1) / chunks;
-        vtkSMPTools::For(0, bands, 1,
-          [&](vtkIdType b0, vtkIdType b1)
-          {
-            double ctrl[256];
-            for (vtkIdType b = b0; b < b1; ++b)
-            {
-              const bv::PixelRect band{ 0, cuts[b], frame.Width, cuts[b + 1] };
-              bv::CellRenderer& renderer = renderers[b];
-              // Counted on this thread's stack: adjacent bands' counters share cache lines.
-              bv::RenderStatistics st = stats[b];
-              for (size_t o = begin; o < end; ++o)
-              {
-                const int64_t c = in.Order[o];
-                // The cells of a visibility cycle: their segments sorted per pixel at its end.
-                if (in.Cycle[o] != bv::NotInCycle && !renderer.IsDeferred())
-                  renderer.BeginDeferred();
-                if (!in.Box[c].Rect().Intersect(band).Empty() &&
-                  in.ControlPoints(c, trilinear, beta, limit, ctrl, scratches[b]))
-                {
-                  // A cell is counted (rendered or culled) by the first band it reaches only.
-                  const long long cells = st.Cells, culled = st.Culled;
-                  renderer.RenderCell(ctrl, table, settings, frame, band, st);
-                  if (in.Box[c].Y0 < band.Y0)
-                  {
-                    st.Cells = cells;
-                    st.Culled = culled;
-                  }
-                }
-                if (in.Cycle[o] == bv::EndOfCycle)
-                  renderer.FlushDeferred(frame);
-              }
-              stats[b] = st;
-            }
-          });
-        this->UpdateProgress(0.2 + 0.8 * static_cast<double>(chunk + 1) / chunks);
-        if ((abortWindow && abortWindow->CheckAbortStatus()) || this->GetAbortExecute())
+        const size_t v = visited.fetch_add(n) + n;
+        if (v * Steps / all != (v - n) * Steps / all)
         {
-          aborted = true;
+          std::lock_guard<std::mutex> guard(lock);
+          wake.notify_one();
+        }
+        if (v > allowed.load() && !stop.load())
+        {
+          std::unique_lock<std::mutex> guard(lock);
+          gate.wait(guard, [&] { return v <= allowed.load() || stop.load(); });
+        }
+      };
+      auto work = [&]()
+      {
+        try
+        {
+          double ctrl[256];
+          for (int b = nextBand++; b < bands && !stop.load(std::memory_order_relaxed);
+               b = nextBand++)
+          {
+            const bv::PixelRect band{ 0, cuts[b], frame.Width, cuts[b + 1] };
+            bv::CellRenderer& renderer = renderers[b];
+            // Counted on this thread's stack: adjacent bands' counters share cache lines.
+            bv::RenderStatistics st = stats[b];
+            size_t since = 0;
+            for (size_t o = 0; o < count; ++o)
+            {
+              if (++since == 64)
+              {
+                advance(since);
+                since = 0;
+                if (stop.load(std::memory_order_relaxed))
+                  break;
+              }
+              const int64_t c = in.Order[o];
+              // The cells of a visibility cycle: their segments sorted per pixel at its end.
+              if (in.Cycle[o] != bv::NotInCycle && !renderer.IsDeferred())
+                renderer.BeginDeferred();
+              if (!in.Box[c].Rect().Intersect(band).Empty() &&
+                in.ControlPoints(c, trilinear, beta, limit, ctrl, scratches[b]))
+              {
+                // A cell is counted (rendered or culled) by the first band it reaches only.
+                const long long cells = st.Cells, culled = st.Culled;
+                renderer.RenderCell(ctrl, table, settings, frame, band, st);
+                if (in.Box[c].Y0 < band.Y0)
+                {
+                  st.Cells = cells;
+                  st.Culled = culled;
+                }
+              }
+              if (in.Cycle[o] == bv::EndOfCycle)
+                renderer.FlushDeferred(frame);
+            }
+            advance(since);
+            stats[b] = st;
+          }
+        }
+        catch (...)
+        {
+          std::lock_guard<std::mutex> guard(lock);
+          if (!failure)
+            failure = std::current_exception();
+          stop = true;
+          gate.notify_all();
+        }
+        std::lock_guard<std::mutex> guard(lock);
+        --running;
+        wake.notify_one();
+      };
+      const int workers = std::max(1, std::min(threads, bands));
+      std::vector<std::thread> pool;
+      running = workers;
+      for (int t = 0; t < workers; ++t)
+        pool.emplace_back(work);
+      for (size_t reported = 0;;)
+      {
+        bool done = false;
+        size_t step = 0;
+        {
+          std::unique_lock<std::mutex> guard(lock);
+          // The timeout only bounds a wait: every step and every worker's end notifies.
+          wake.wait_for(guard, std::chrono::milliseconds(100),
+            [&] { return running == 0 || visited.load() * Steps / all > reported; });
+          done = running == 0;
+          step = std::min(visited.load() * Steps / all, Steps);
+        }
+        if (done)
+          break;
+        if (step > reported)
+        {
+          reported = step;
+          this->UpdateProgress(0.2 + 0.8 * static_cast<double>(step) / Steps);
+          if (!stop &&
+            ((abortWindow && abortWindow->CheckAbortStatus()) || this->GetAbortExecute()))
+          {
+            stop = true;
+            aborted = true;
+          }
+          std::lock_guard<std::mutex> guard(lock);
+          allowed = (step + 2) * all / Steps;
+          gate.notify_all();
         }
       }
+      for (std::thread& t : pool)
+        t.join();
+      if (failure)
+        std::rethrow_exception(failure);
+      this->UpdateProgress(1.0);
       bv::RenderStatistics total;
       for (const auto& s : stats)
         total.Add(s);
