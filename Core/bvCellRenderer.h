@@ -244,21 +244,25 @@ public:
   struct Key
   {
     double Net[16][5];
-    int Steps[3]; // the lattice, and 1 where the edges are stitched to it (zipped)
+    int Steps[3];        // the lattice, and where the edges are stitched to it (zipped) the cap
+    double Tolerance[2]; // zipped: the transfer function's range and the step scale
     int Rect[4];
     int Size[2];
     double Near = 0.0; // the near plane decides which vertices are valid
     uint64_t Hash = 0;
     template <int NF>
-    void Set(
-      const double (*net)[NF], const int fn[2], bool zipped, const PixelRect& r, const Frame& frame)
+    void Set(const double (*net)[NF], const int fn[2], bool zipped, int maxSteps, double range,
+      double scale, const PixelRect& r, const Frame& frame)
     {
       for (int i = 0; i < 16; ++i)
         for (int ch = 0; ch < 5; ++ch)
           this->Net[i][ch] = net[i][ch];
       this->Steps[0] = fn[0];
       this->Steps[1] = fn[1];
-      this->Steps[2] = zipped ? 1 : 0;
+      // The edges' own counts (zipped) follow from the net, these and the frame.
+      this->Steps[2] = zipped ? std::max(maxSteps, 1) : 0;
+      this->Tolerance[0] = zipped ? range : 0.0;
+      this->Tolerance[1] = zipped ? scale : 0.0;
       this->Rect[0] = r.X0;
       this->Rect[1] = r.Y0;
       this->Rect[2] = r.X1;
@@ -283,6 +287,7 @@ public:
     {
       return std::memcmp(this->Net, o.Net, sizeof(this->Net)) == 0 &&
         std::memcmp(this->Steps, o.Steps, sizeof(this->Steps)) == 0 &&
+        std::memcmp(this->Tolerance, o.Tolerance, sizeof(this->Tolerance)) == 0 &&
         std::memcmp(this->Rect, o.Rect, sizeof(this->Rect)) == 0 &&
         std::memcmp(this->Size, o.Size, sizeof(this->Size)) == 0 &&
         std::memcmp(&this->Near, &o.Near, sizeof(this->Near)) == 0;
@@ -982,9 +987,11 @@ private:
   static void SecondDifference(
     const double* a, const double* b, const double* c, double& curv2, double& dcurv)
   {
-    const double x = a[6] - 2.0 * b[6] + c[6], y = a[7] - 2.0 * b[7] + c[7];
+    // (a + c) - 2 b: the same bits for c, b, a (an edge's counts must not depend on its
+    // direction, EdgeSteps).
+    const double x = (a[6] + c[6]) - 2.0 * b[6], y = (a[7] + c[7]) - 2.0 * b[7];
     curv2 = std::max(curv2, x * x + y * y);
-    dcurv = std::max(dcurv, std::fabs(a[4] - 2.0 * b[4] + c[4]));
+    dcurv = std::max(dcurv, std::fabs((a[4] + c[4]) - 2.0 * b[4]));
   }
 
   /// Raises the curvatures of directions d0 and d1 to 3 x the twist of the net's quad p00, p10,
@@ -1160,7 +1167,7 @@ private:
       shareIn = nullptr;
     if (shareIn)
     {
-      key.Set(cnet, fn, zipped, *shareIn, frame);
+      key.Set(cnet, fn, zipped, maxSteps, range, scale, *shareIn, frame);
       if (const std::vector<SharedFaces::Fragment>* kept = this->Shared.Find(key))
       {
         // The neighbour's fragments: the same pixels, depths and data bit for bit. They lie

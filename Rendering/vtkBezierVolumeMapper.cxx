@@ -1304,37 +1304,59 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
       };
       const int workers = std::max(1, std::min(threads, bands));
       std::vector<std::thread> pool;
-      running = workers;
-      for (int t = 0; t < workers; ++t)
-        pool.emplace_back(work);
-      for (size_t reported = 0;;)
+      pool.reserve(static_cast<size_t>(workers));
+      // A joinable std::thread must not be destroyed: should this thread throw (a thread that
+      // cannot be started, a progress observer), the workers are stopped and joined first.
+      auto stopAndJoin = [&]()
       {
-        bool done = false;
-        size_t step = 0;
         {
-          std::unique_lock<std::mutex> guard(lock);
-          // The timeout only bounds a wait: every step and every worker's end notifies.
-          wake.wait_for(guard, std::chrono::milliseconds(100),
-            [&] { return running == 0 || visited.load() * Steps / all > reported; });
-          done = running == 0;
-          step = std::min(visited.load() * Steps / all, Steps);
-        }
-        if (done)
-          break;
-        if (step > reported)
-        {
-          reported = step;
-          this->UpdateProgress(0.2 + 0.8 * static_cast<double>(step) / Steps);
-          if (!stop &&
-            ((abortWindow && abortWindow->CheckAbortStatus()) || this->GetAbortExecute()))
-          {
-            stop = true;
-            aborted = true;
-          }
           std::lock_guard<std::mutex> guard(lock);
-          allowed = (step + 2) * all / Steps;
+          stop = true;
           gate.notify_all();
         }
+        for (std::thread& t : pool)
+          if (t.joinable())
+            t.join();
+      };
+      try
+      {
+        running = workers;
+        for (int t = 0; t < workers; ++t)
+          pool.emplace_back(work);
+        for (size_t reported = 0;;)
+        {
+          bool done = false;
+          size_t step = 0;
+          {
+            std::unique_lock<std::mutex> guard(lock);
+            // The timeout only bounds a wait: every step and every worker's end notifies.
+            wake.wait_for(guard, std::chrono::milliseconds(100),
+              [&] { return running == 0 || visited.load() * Steps / all > reported; });
+            done = running == 0;
+            step = std::min(visited.load() * Steps / all, Steps);
+          }
+          if (done)
+            break;
+          if (step > reported)
+          {
+            reported = step;
+            this->UpdateProgress(0.2 + 0.8 * static_cast<double>(step) / Steps);
+            if (!stop &&
+              ((abortWindow && abortWindow->CheckAbortStatus()) || this->GetAbortExecute()))
+            {
+              stop = true;
+              aborted = true;
+            }
+            std::lock_guard<std::mutex> guard(lock);
+            allowed = (step + 2) * all / Steps;
+            gate.notify_all();
+          }
+        }
+      }
+      catch (...)
+      {
+        stopAndJoin();
+        throw;
       }
       for (std::thread& t : pool)
         t.join();
