@@ -1096,30 +1096,36 @@ private:
     // Step counts from the face's own control polygons (one step per pixel), or fewer where
     // it is flat (range >= 0, in front of the viewer): then its edges take their own counts
     // (EdgeSteps) and are stitched to the lattice's inner vertices (ZipEdge).
-    bool zipped = range >= 0.0 && allInFront;
-    const bool flatness = zipped;
+    const bool flatness = range >= 0.0 && allInFront;
+    bool zipped = flatness;
+    const double diag = frame.Diagonal();
     double len[2] = { 0, 0 }, curv[2] = { 0, 0 }, dcurv[2] = { 0, 0 };
+    int edgeSteps[4] = { 0, 0, 0, 0 }; // the rows j = 0, 3 of each direction are the edges
     if (allInFront)
       for (int dir = 0; dir < 2; ++dir)
         for (int j = 0; j < 4; ++j)
         {
-          double s = 0.0;
           const double* pts[4];
           for (int i = 0; i < 4; ++i)
             pts[i] = oc + NC * best[dir == 0 ? i + 4 * j : j + 4 * i];
-          for (int i = 0; i < 3; ++i)
-            s += ScreenDistance(pts[i], pts[i + 1]);
-          len[dir] = std::max(len[dir], s);
-          if (flatness)
-            for (int i = 0; i < 2; ++i)
-              SecondDifference(pts[i], pts[i + 1], pts[i + 2], curv[dir], dcurv[dir]);
+          const double d[3] = { ScreenDistance(pts[0], pts[1]), ScreenDistance(pts[1], pts[2]),
+            ScreenDistance(pts[2], pts[3]) };
+          len[dir] = std::max(len[dir], d[0] + d[1] + d[2]);
+          if (!flatness)
+            continue;
+          double rowCurv = 0.0, rowDcurv = 0.0;
+          SecondDifference(pts[0], pts[1], pts[2], rowCurv, rowDcurv);
+          SecondDifference(pts[1], pts[2], pts[3], rowCurv, rowDcurv);
+          curv[dir] = std::max(curv[dir], rowCurv);
+          dcurv[dir] = std::max(dcurv[dir], rowDcurv);
+          if (j == 0 || j == 3)
+            edgeSteps[2 * dir + (j == 3 ? 1 : 0)] =
+              EdgeSteps(pts, d, rowCurv, rowDcurv, scale, diag, maxSteps, range);
         }
     int fn[2];
-    const double diag = frame.Diagonal();
     for (int dir = 0; dir < 2; ++dir)
       fn[dir] = StepCount(
         len[dir] * scale, allInFront ? StepCap(len[dir], diag, maxSteps) : maxSteps, allInFront);
-    int edgeSteps[4] = { 0, 0, 0, 0 };
     if (flatness)
     {
       double w0 = std::numeric_limits<double>::infinity(), w1 = 0.0;
@@ -1140,15 +1146,7 @@ private:
           StepCount(
             scale * Flatness(std::sqrt(curv[dir]), dcurv[dir], w1 / w0, range, FacePixelTolerance),
             StepCap(len[dir], diag, maxSteps), true));
-      int edgeMax = 0;
-      for (int e = 0; e < 4; ++e)
-      {
-        const double* pts[4];
-        for (int k = 0; k < 4; ++k)
-          pts[k] = oc + NC * best[EdgeFirst[e] + k * EdgeStride[e]];
-        edgeSteps[e] = EdgeSteps(pts, scale, diag, maxSteps, range);
-        edgeMax = std::max(edgeMax, edgeSteps[e]);
-      }
+      const int edgeMax = *std::max_element(edgeSteps, edgeSteps + 4);
       // A flat face whose edges are single chords is one quad between its corners; otherwise
       // at least 2 steps, for the lattice's inner vertices to which the edges are stitched.
       if (fn[0] == 1 && fn[1] == 1 && edgeMax == 1)
@@ -1217,24 +1215,22 @@ private:
   }
 
   /// The net's edges: e = 0, 1 the rows b = 0, 3 (along a), e = 2, 3 the columns a = 0, 3
-  /// (along b), as the first index and the stride of their four control points.
+  /// (along b), as the first index and the stride of their four control points (RenderFace's
+  /// rows j = 0, 3 of each direction, in this order).
   static constexpr int EdgeFirst[4] = { 0, 12, 0, 3 };
   static constexpr int EdgeStride[4] = { 1, 1, 4, 4 };
 
   /**
-   * Steps along a face's edge from its four control points alone (oc channels), in either
-   * order with the same result: so every face meeting at the edge, in this cell or its
-   * neighbours, tessellates it alike. One step per pixel of the control polygon, or fewer
-   * where it is flat (Flatness), at least 1.
+   * Steps along a face's edge from its four control points alone (oc channels), given the
+   * screen distances d between consecutive points and the larger of their two second
+   * differences (SecondDifference, curv squared), in either order with the same result: so
+   * every face meeting at the edge, in this cell or its neighbours, tessellates it alike. One
+   * step per pixel of the control polygon, or fewer where it is flat (Flatness), at least 1.
    */
-  static int EdgeSteps(
-    const double* const pts[4], double scale, double diag, int maxSteps, double range)
+  static int EdgeSteps(const double* const pts[4], const double d[3], double curv, double dcurv,
+    double scale, double diag, int maxSteps, double range)
   {
-    const double len = (ScreenDistance(pts[0], pts[1]) + ScreenDistance(pts[2], pts[3])) +
-      ScreenDistance(pts[1], pts[2]);
-    double curv = 0.0, dcurv = 0.0;
-    SecondDifference(pts[0], pts[1], pts[2], curv, dcurv);
-    SecondDifference(pts[1], pts[2], pts[3], curv, dcurv);
+    const double len = (d[0] + d[2]) + d[1];
     const double w0 = std::min(std::min(pts[0][2], pts[3][2]), std::min(pts[1][2], pts[2][2]));
     const double w1 = std::max(std::max(pts[0][2], pts[3][2]), std::max(pts[1][2], pts[2][2]));
     return StepCount(
@@ -1253,11 +1249,17 @@ private:
         row[a][ch] = (wb[0] * cnet[a][ch] + wb[3] * cnet[a + 12][ch]) +
           (wb[1] * cnet[a + 4][ch] + wb[2] * cnet[a + 8][ch]);
   }
-  static void RowPoint(const double (*row)[NF], const double* wa, double val[NF])
+  /// The point of the cubic through the four points p (NF channels) with weights wa, summed
+  /// symmetrically: the same bits for the points and weights reversed.
+  static void RowPoint(const double* const p[4], const double* wa, double val[NF])
   {
     for (int ch = 0; ch < NF; ++ch)
-      val[ch] =
-        (wa[0] * row[0][ch] + wa[3] * row[3][ch]) + (wa[1] * row[1][ch] + wa[2] * row[2][ch]);
+      val[ch] = (wa[0] * p[0][ch] + wa[3] * p[3][ch]) + (wa[1] * p[1][ch] + wa[2] * p[2][ch]);
+  }
+  static void RowPoint(const double (*row)[NF], const double* wa, double val[NF])
+  {
+    const double* const p[4] = { row[0], row[1], row[2], row[3] };
+    RowPoint(p, wa, val);
   }
 
   /**
@@ -1287,10 +1289,8 @@ private:
       pts[k] = cnet[EdgeFirst[e] + k * EdgeStride[e]];
     for (int i = 0; i <= n; ++i)
     {
-      const double* w = &this->Bases[0][4 * static_cast<size_t>(i)];
       double val[NF];
-      for (int ch = 0; ch < NF; ++ch)
-        val[ch] = (w[0] * pts[0][ch] + w[3] * pts[3][ch]) + (w[1] * pts[1][ch] + w[2] * pts[2][ch]);
+      RowPoint(pts, &this->Bases[0][4 * static_cast<size_t>(i)], val);
       this->Project(frame, val, static_cast<float>(val[5]), outer[i]);
     }
     // The inner side: from the inner lattice's mesh (FaceTile over [1, fn - 1]^2), or
@@ -1304,18 +1304,16 @@ private:
     {
       Basis(fn[0], dir == 0 ? 1 : at, dir == 0 ? m - 1 : at, this->Bases[0]);
       Basis(fn[1], dir == 0 ? at : 1, dir == 0 ? at : m - 1, this->Bases[1]);
-    }
-    double row[4][NF];
-    if (dir == 0 && !innerMesh)
-      LatticeRow(cnet, this->Bases[1].data(), row);
-    for (int i = 1; i < m && !innerMesh; ++i)
-    {
-      double val[NF];
-      if (dir == 1)
-        LatticeRow(cnet, &this->Bases[1][4 * static_cast<size_t>(i - 1)], row);
-      RowPoint(row,
-        dir == 0 ? &this->Bases[0][4 * static_cast<size_t>(i - 1)] : this->Bases[0].data(), val);
-      this->Project(frame, val, static_cast<float>(val[5]), inner[i]);
+      double row[4][NF];
+      for (int i = 1; i < m; ++i)
+      {
+        const size_t k = 4 * static_cast<size_t>(i - 1);
+        if (dir == 1 || i == 1)
+          LatticeRow(cnet, &this->Bases[1][dir == 1 ? k : 0], row);
+        double val[NF];
+        RowPoint(row, &this->Bases[0][dir == 0 ? k : 0], val);
+        this->Project(frame, val, static_cast<float>(val[5]), inner[i]);
+      }
     }
     int i = 0, j = 1;
     while (i < n || j < m - 1)

@@ -1215,7 +1215,8 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
       std::vector<bv::RenderStatistics> stats(static_cast<size_t>(bands));
       std::vector<std::vector<double>> scratches(static_cast<size_t>(bands));
       const size_t count = in.Order.size();
-      // The bands are taken by worker threads as they come free, each band visiting the whole
+      // The bands are taken by worker threads (std::thread, as many as vtkSMPTools has in the
+      // scope of vtkBezierVolumeThreads::Run) as they come free, each band visiting the whole
       // order; this thread meanwhile reports progress and polls for an abort. (Chunks of the
       // order with a barrier between them, for progress, left threads waiting at every chunk's
       // end: a chunk is spatially clustered, and its work falls mostly in one band.)
