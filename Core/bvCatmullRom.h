@@ -120,62 +120,65 @@ inline void CellControlPoints(const double* window, const uint8_t* valid, int nc
     return supportI(A, 1, c) && supportI(A, 2, c);
   };
 
-  std::vector<double> p1(64 * static_cast<size_t>(nc)), p2(64 * static_cast<size_t>(nc));
-  double v[4], r[4];
-  for (int ch = 0; ch < nc; ++ch)
+  // The passes' intermediate tensors: on the stack for up to 8 channels.
+  constexpr int StackChannels = 8;
+  double stack[2 * 64 * StackChannels];
+  std::vector<double> heap;
+  double* p1 = stack;
+  if (nc > StackChannels)
   {
-    const bool lim = limitChannel && limitChannel[ch];
-    // Pass 1 along i: rows (b, c) of the window.
-    for (int c = 0; c < 4; ++c)
-    {
-      for (int b = 0; b < 4; ++b)
-      {
-        for (int a = 0; a < 4; ++a)
-          v[a] = window[(a + 4 * b + 16 * c) * nc + ch];
-        SegmentBezier(v, nodeValid(0, b, c), nodeValid(3, b, c), beta, lim, r);
-        for (int a = 0; a < 4; ++a)
-          p1[(a + 4 * b + 16 * c) * nc + ch] = r[a];
-      }
-    }
-    // Pass 2 along j.
-    for (int c = 0; c < 4; ++c)
-    {
-      for (int A = 0; A < 4; ++A)
-      {
-        for (int b = 0; b < 4; ++b)
-          v[b] = p1[(A + 4 * b + 16 * c) * nc + ch];
-        SegmentBezier(v, supportI(A, 0, c), supportI(A, 3, c), beta, lim, r);
-        for (int b = 0; b < 4; ++b)
-          p2[(A + 4 * b + 16 * c) * nc + ch] = r[b];
-      }
-    }
-    // Pass 3 along k.
-    for (int B = 0; B < 4; ++B)
-    {
-      for (int A = 0; A < 4; ++A)
-      {
-        for (int c = 0; c < 4; ++c)
-          v[c] = p2[(A + 4 * B + 16 * c) * nc + ch];
-        SegmentBezier(v, supportIJ(A, B, 0), supportIJ(A, B, 3), beta, lim, r);
-        for (int c = 0; c < 4; ++c)
-          out[(A + 4 * B + 16 * c) * nc + ch] = r[c];
-      }
-    }
+    heap.resize(2 * 64 * static_cast<size_t>(nc));
+    p1 = heap.data();
   }
+  double* p2 = p1 + 64 * nc;
+  // One row of four along an axis (first index, stride) from in to out, every channel.
+  auto row = [&](const double* in, double* o, int first, int stride, bool left, bool right)
+  {
+    double v[4], r[4];
+    for (int ch = 0; ch < nc; ++ch)
+    {
+      for (int t = 0; t < 4; ++t)
+        v[t] = in[(first + t * stride) * nc + ch];
+      SegmentBezier(v, left, right, beta, limitChannel && limitChannel[ch], r);
+      for (int t = 0; t < 4; ++t)
+        o[(first + t * stride) * nc + ch] = r[t];
+    }
+  };
+  // Pass 1 along i: rows (b, c) of the window; pass 2 along j; pass 3 along k.
+  for (int c = 0; c < 4; ++c)
+    for (int b = 0; b < 4; ++b)
+      row(window, p1, 4 * b + 16 * c, 1, nodeValid(0, b, c), nodeValid(3, b, c));
+  for (int c = 0; c < 4; ++c)
+    for (int A = 0; A < 4; ++A)
+      row(p1, p2, A + 16 * c, 4, supportI(A, 0, c), supportI(A, 3, c));
+  for (int B = 0; B < 4; ++B)
+    for (int A = 0; A < 4; ++A)
+      row(p2, out, A + 4 * B, 16, supportIJ(A, B, 0), supportIJ(A, B, 3));
 }
 
 /**
  * Gathers the node window of cell (ci, cj, ck) of a dims[0] x dims[1] x dims[2] grid through
- * nodeValue(i, j, k, ch) and nodeOk(i, j, k), then builds its control tensor. Nothing outside
- * the grid is read. Returns false when a corner of the cell is not valid.
+ * nodeValues(i, j, k, out) (all nc channels of a node at once) and nodeOk(i, j, k), then
+ * builds its control tensor. Nothing outside the grid is read. Returns false when a corner of
+ * the cell is not valid.
  */
-template <typename ValueFn, typename ValidFn>
-bool GridCellControlPoints(const int dims[3], int ci, int cj, int ck, int nc, double beta,
-  const uint8_t* limitChannel, ValueFn&& nodeValue, ValidFn&& nodeOk, double* out,
+template <typename ValuesFn, typename ValidFn>
+bool GridCellControlPointsOfNodes(const int dims[3], int ci, int cj, int ck, int nc, double beta,
+  const uint8_t* limitChannel, ValuesFn&& nodeValues, ValidFn&& nodeOk, double* out,
   std::vector<double>& scratch)
 {
-  scratch.assign(64 * static_cast<size_t>(nc), 0.0);
   uint8_t valid[64];
+  // The cell's corners first: a cell with an invalid one is not built.
+  for (int c = 1; c <= 2; ++c)
+    for (int b = 1; b <= 2; ++b)
+      for (int a = 1; a <= 2; ++a)
+      {
+        const int i = ci - 1 + a, j = cj - 1 + b, k = ck - 1 + c;
+        if (!(i >= 0 && j >= 0 && k >= 0 && i < dims[0] && j < dims[1] && k < dims[2] &&
+              nodeOk(i, j, k)))
+          return false;
+      }
+  scratch.resize(64 * static_cast<size_t>(nc));
   for (int c = 0; c < 4; ++c)
   {
     const int k = ck - 1 + c;
@@ -188,21 +191,31 @@ bool GridCellControlPoints(const int dims[3], int ci, int cj, int ck, int nc, do
         const int w = a + 4 * b + 16 * c;
         const bool inside = i >= 0 && j >= 0 && k >= 0 && i < dims[0] && j < dims[1] && k < dims[2];
         valid[w] = inside && nodeOk(i, j, k);
+        double* node = &scratch[static_cast<size_t>(w) * nc];
         if (valid[w])
-        {
-          for (int ch = 0; ch < nc; ++ch)
-            scratch[w * nc + ch] = nodeValue(i, j, k, ch);
-        }
+          nodeValues(i, j, k, node);
+        else
+          std::fill(node, node + nc, 0.0);
       }
     }
   }
-  for (int c = 1; c <= 2; ++c)
-    for (int b = 1; b <= 2; ++b)
-      for (int a = 1; a <= 2; ++a)
-        if (!valid[a + 4 * b + 16 * c])
-          return false;
   CellControlPoints(scratch.data(), valid, nc, beta, limitChannel, out);
   return true;
+}
+
+/// GridCellControlPointsOfNodes through nodeValue(i, j, k, ch), one channel at a time.
+template <typename ValueFn, typename ValidFn>
+bool GridCellControlPoints(const int dims[3], int ci, int cj, int ck, int nc, double beta,
+  const uint8_t* limitChannel, ValueFn&& nodeValue, ValidFn&& nodeOk, double* out,
+  std::vector<double>& scratch)
+{
+  auto values = [&](int i, int j, int k, double* node)
+  {
+    for (int ch = 0; ch < nc; ++ch)
+      node[ch] = nodeValue(i, j, k, ch);
+  };
+  return GridCellControlPointsOfNodes(
+    dims, ci, cj, ck, nc, beta, limitChannel, values, nodeOk, out, scratch);
 }
 
 /// Number of lattice points along an axis of n grid nodes for degree 3: 3(n-1)+1.

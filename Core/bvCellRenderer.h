@@ -401,6 +401,7 @@ public:
   bool RenderCell(const double* ctrl, const TransferFunctionTable& tf,
     const RenderSettings& settings, Frame& frame, const PixelRect& rect, RenderStatistics& stats)
   {
+    this->FrameBox = PixelRect{};
     const PixelRect clip = rect.Intersect(frame.Bounds());
     if (clip.Empty() || tf.Empty())
     {
@@ -412,12 +413,12 @@ public:
     glm::dvec3 viewPos[64];
     bool allInFront = true;
     double minDepth = 0.0;
-    PixelRect box;
-    if (!Transform(ctrl, frame, clip, cp, viewPos, box, minDepth, allInFront))
+    if (!Transform(ctrl, frame, frame.Bounds(), cp, viewPos, this->FrameBox, minDepth, allInFront))
     {
       ++stats.Invalid;
       return false;
     }
+    const PixelRect box = this->FrameBox.Intersect(clip);
     if (box.Empty() || this->Covered(frame, box, minDepth))
     {
       ++stats.Culled;
@@ -704,6 +705,10 @@ public:
    * FlushDeferred composites the fragments of each pixel sorted by depth. Cells do not
    * overlap, so along a ray their segments are disjoint intervals and that order is exact.
    */
+  /// The screen bounds within the image of the cell RenderCell last took (empty when it had
+  /// none: culled before its control points were projected, or invalid), whatever its rect.
+  const PixelRect& GetFrameBox() const { return this->FrameBox; }
+
   void BeginDeferred()
   {
     this->Deferred = true;
@@ -776,6 +781,48 @@ public:
     glm::dvec3 viewPos[64];
     bool allInFront = true;
     return Transform(ctrl, frame, rect, cp, viewPos, box, minDepth, allInFront);
+  }
+
+  /**
+   * Screen bounds (pixels, clipped to rect) and smallest view depth of the world-space box
+   * [lo, hi], from its eight corners: a cell inside it (the box of its control points) projects
+   * within them, and lies no nearer. Cheaper than CellBounds (no control points), looser by
+   * the box's corners. A box reaching behind the near plane gets all of rect.
+   */
+  static void BoxBounds(const double lo[3], const double hi[3], const Frame& frame,
+    const PixelRect& rect, PixelRect& box, double& minDepth)
+  {
+    minDepth = std::numeric_limits<double>::infinity();
+    double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+    bool allInFront = true;
+    for (int corner = 0; corner < 8; ++corner)
+    {
+      const glm::dvec4 p((corner & 1) ? hi[0] : lo[0], (corner & 2) ? hi[1] : lo[1],
+        (corner & 4) ? hi[2] : lo[2], 1.0);
+      const glm::dvec4 v = frame.WorldToView * p;
+      const glm::dvec4 c = frame.ViewToClip * v;
+      minDepth = std::min(minDepth, -v.z);
+      if (!(c.w > 0.0) || -v.z < frame.NearDepth)
+      {
+        allInFront = false;
+        continue;
+      }
+      const double sx = frame.ScreenX(c.x, c.w), sy = frame.ScreenY(c.y, c.w);
+      x0 = std::min(x0, sx);
+      x1 = std::max(x1, sx);
+      y0 = std::min(y0, sy);
+      y1 = std::max(y1, sy);
+    }
+    box = rect;
+    if (allInFront)
+    {
+      const double big = 1e9;
+      box = PixelRect{ static_cast<int>(std::floor(std::max(x0, -big))),
+        static_cast<int>(std::floor(std::max(y0, -big))),
+        static_cast<int>(std::ceil(std::min(x1, big))) + 1,
+        static_cast<int>(std::ceil(std::min(y1, big))) + 1 }
+              .Intersect(rect);
+    }
   }
 
 private:
@@ -1548,6 +1595,7 @@ private:
   }
 
 public:
+  PixelRect FrameBox;
   /// Faces rendered by one cell, kept for its neighbour (not in PerLayer mode).
   SharedFaces Shared;
 

@@ -257,9 +257,9 @@ bool vtkBezierVolumeGridNodes::CellControlPoints(int ci, int cj, int ck, double 
   const uint8_t* limitChannel, double* out, std::vector<double>& scratch) const
 {
   const int nc = this->NumberOfChannels;
-  auto value = [this](int i, int j, int k, int ch)
-  { return this->Value(this->NodeId(i, j, k), ch); };
+  auto values = [this](int i, int j, int k, double* node)
+  { this->GatherNode(this->NodeId(i, j, k), node); };
   auto valid = [this](int i, int j, int k) { return this->IsNodeValid(i, j, k); };
-  return bv::GridCellControlPoints(
-    this->Dimensions, ci, cj, ck, nc, beta, limitChannel, value, valid, out, scratch);
+  return bv::GridCellControlPointsOfNodes(
+    this->Dimensions, ci, cj, ck, nc, beta, limitChannel, values, valid, out, scratch);
 }

@@ -27,10 +27,11 @@
 #include "vtkBezierVolumeFiltersModule.h" // For export macro
 #include "vtkType.h"                      // For vtkIdType
 
-#include <cmath>   // For std::sqrt
-#include <cstddef> // For size_t
-#include <cstdint> // For uint8_t
-#include <vector>  // For std::vector
+#include <algorithm> // For std::copy
+#include <cmath>     // For std::sqrt
+#include <cstddef>   // For size_t
+#include <cstdint>   // For uint8_t
+#include <vector>    // For std::vector
 
 class vtkDataArray;
 class vtkObject;
@@ -115,6 +116,28 @@ private:
       const size_t at = static_cast<size_t>(p) * this->Components + c;
       return this->F ? this->F[at] : (this->D ? this->D[at] : this->ComponentOf(p, c));
     }
+    /// Components 0-2 of tuple p.
+    void Get3(vtkIdType p, double* out) const
+    {
+      const size_t at = static_cast<size_t>(p) * this->Components;
+      if (this->F)
+      {
+        out[0] = this->F[at];
+        out[1] = this->F[at + 1];
+        out[2] = this->F[at + 2];
+      }
+      else if (this->D)
+      {
+        out[0] = this->D[at];
+        out[1] = this->D[at + 1];
+        out[2] = this->D[at + 2];
+      }
+      else
+      {
+        for (int c = 0; c < 3; ++c)
+          out[c] = this->ComponentOf(p, c);
+      }
+    }
     double ComponentOf(vtkIdType p, int c) const;
   };
   double Value(vtkIdType p, int ch) const
@@ -140,6 +163,18 @@ private:
     return std::sqrt(s);
   }
   // Checks the grid as a whole and sets Dimensions; false after an error message.
+  /// All channels of node p (as Value(p, ch) for every ch).
+  void GatherNode(vtkIdType p, double* node) const
+  {
+    if (!this->Referenced)
+    {
+      const double* v = &this->Values[static_cast<size_t>(p) * this->NumberOfChannels];
+      std::copy(v, v + this->NumberOfChannels, node);
+      return;
+    }
+    this->Coordinates.Get3(p, node);
+    node[3] = this->Value(p, 3);
+  }
   bool CheckGrid(vtkStructuredGrid* grid, vtkObject* reporter);
   // Validity, emitted cells and inverted cells from the node values (both variants).
   void Classify(vtkStructuredGrid* grid);

@@ -52,6 +52,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <exception>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -329,13 +330,50 @@ public:
   void FaceOrder(const bv::ViewPoint& view);
 
   /// Per cell of this frame (on vtkSMPTools threads): Active (control points finite, not
-  /// skipped), its screen box and its depth key (smallest view depth of its control points).
+  /// skipped), its screen box and its depth key (smallest view depth of the corners of the
+  /// world box of its control points), from the world boxes kept in Hulls.
   void CellBoxes(bool trilinear, double beta, bool limit)
   {
     const vtkIdType ncells = this->NumberOfCells();
+    this->CellHulls(trilinear, beta, limit);
     this->Key.assign(static_cast<size_t>(ncells), 0.f);
     this->Box.assign(static_cast<size_t>(ncells), CompactRect{});
     this->Active.assign(static_cast<size_t>(ncells), 0);
+    vtkSMPTools::For(0, ncells,
+      [&](vtkIdType begin, vtkIdType end)
+      {
+        for (vtkIdType c = begin; c < end; ++c)
+        {
+          const float* h = &this->Hulls[6 * static_cast<size_t>(c)];
+          if (std::isnan(h[0]))
+            continue;
+          const double lo[3] = { h[0], h[1], h[2] }, hi[3] = { h[3], h[4], h[5] };
+          double minDepth = 0.0;
+          bv::PixelRect box;
+          bv::CellRenderer::BoxBounds(lo, hi, this->Frame, this->Frame.Bounds(), box, minDepth);
+          this->Box[c] = CompactRect(box);
+          this->Active[c] = 1;
+          this->Key[c] = static_cast<float>(minDepth);
+        }
+      });
+  }
+
+  /// The world box of every cell's control points (x0, y0, z0, x1, y1, z1, rounded outwards to
+  /// float; NaN where the cell is skipped or a control point is not finite), computed when the
+  /// input or the control points' parameters changed: the frames then need no control points
+  /// for their boxes (24 bytes per cell).
+  std::vector<float> Hulls;
+  bool HullsValid = false;
+  bool HullsTrilinear = false, HullsLimit = false;
+  double HullsBeta = 0.0;
+  void CellHulls(bool trilinear, double beta, bool limit)
+  {
+    if (this->HullsValid && this->HullsTrilinear == trilinear && this->HullsBeta == beta &&
+      this->HullsLimit == limit)
+      return;
+    const vtkIdType ncells = this->NumberOfCells();
+    this->Hulls.assign(6 * static_cast<size_t>(ncells), std::numeric_limits<float>::quiet_NaN());
+    this->Hulls.shrink_to_fit();
     vtkSMPThreadLocal<std::vector<double>> scratch;
     vtkSMPTools::For(0, ncells,
       [&](vtkIdType begin, vtkIdType end)
@@ -344,17 +382,42 @@ public:
         double ctrl[256];
         for (vtkIdType c = begin; c < end; ++c)
         {
-          double minDepth = 0.0;
-          bv::PixelRect box;
-          if (this->ControlPoints(c, trilinear, beta, limit, ctrl, s) &&
-            bv::CellRenderer::CellBounds(ctrl, this->Frame, this->Frame.Bounds(), box, minDepth))
+          if (!this->ControlPoints(c, trilinear, beta, limit, ctrl, s))
+            continue;
+          double lo[3] = { VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX };
+          double hi[3] = { -VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX };
+          bool finite = true;
+          for (int i = 0; i < 64 && finite; ++i)
           {
-            this->Box[c] = CompactRect(box);
-            this->Active[c] = 1;
-            this->Key[c] = static_cast<float>(minDepth);
+            const double* p = ctrl + 4 * i;
+            finite = std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]) &&
+              std::isfinite(p[3]);
+            for (int a = 0; a < 3; ++a)
+            {
+              lo[a] = std::min(lo[a], p[a]);
+              hi[a] = std::max(hi[a], p[a]);
+            }
+          }
+          if (!finite)
+            continue;
+          float* h = &this->Hulls[6 * static_cast<size_t>(c)];
+          for (int a = 0; a < 3; ++a)
+          {
+            // Rounded outwards: the float box still holds every control point.
+            float l = static_cast<float>(lo[a]), u = static_cast<float>(hi[a]);
+            if (static_cast<double>(l) > lo[a])
+              l = std::nextafter(l, -std::numeric_limits<float>::infinity());
+            if (static_cast<double>(u) < hi[a])
+              u = std::nextafter(u, std::numeric_limits<float>::infinity());
+            h[a] = l;
+            h[3 + a] = u;
           }
         }
       });
+    this->HullsTrilinear = trilinear;
+    this->HullsBeta = beta;
+    this->HullsLimit = limit;
+    this->HullsValid = true;
   }
 
   /// RenderMethod REFERENCE: the cells' rays integrated exactly, in row tiles.
@@ -431,8 +494,8 @@ vtkIdType vtkBezierVolumeMapper::GetStateMemorySize()
   // The joined faces' map: buckets, and nodes of a key, a value and a link.
   const vtkIdType joined = static_cast<vtkIdType>(
     in.Joined.bucket_count() * sizeof(void*) + in.Joined.size() * 3 * sizeof(int64_t));
-  return blocks + bytes(in.Joins) + joined + bytes(in.Key) + bytes(in.Box) + bytes(in.Active) +
-    bytes(in.Front) + bytes(in.Behind) + bytes(in.Order) + bytes(in.Cycle);
+  return blocks + bytes(in.Joins) + joined + bytes(in.Hulls) + bytes(in.Key) + bytes(in.Box) +
+    bytes(in.Active) + bytes(in.Front) + bytes(in.Behind) + bytes(in.Order) + bytes(in.Cycle);
 }
 
 //------------------------------------------------------------------------------
@@ -960,6 +1023,7 @@ bool vtkBezierVolumeMapper::PrepareInput()
     }
   }
   in.Valid = false;
+  in.HullsValid = false;
   in.Input = input;
   in.InputTime = input->GetMTime();
   in.Blocks.clear();
@@ -1275,10 +1339,12 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
               if (!in.Box[c].Rect().Intersect(band).Empty() &&
                 in.ControlPoints(c, trilinear, beta, limit, ctrl, scratches[b]))
               {
-                // A cell is counted (rendered or culled) by the first band it reaches only.
+                // A cell is counted (rendered or culled) once: by the band holding the top row
+                // of its screen bounds, or where it has none, the first band its box reaches.
                 const long long cells = st.Cells, culled = st.Culled;
                 renderer.RenderCell(ctrl, table, settings, frame, band, st);
-                if (in.Box[c].Y0 < band.Y0)
+                const bv::PixelRect& fb = renderer.GetFrameBox();
+                if (fb.Empty() ? in.Box[c].Y0 < band.Y0 : (fb.Y0 < band.Y0 || fb.Y0 >= band.Y1))
                 {
                   st.Cells = cells;
                   st.Culled = culled;

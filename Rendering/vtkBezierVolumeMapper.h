@@ -301,9 +301,9 @@ public:
   /**
    * Bytes the mapper keeps beyond its input after a render: the input cache (for structured
    * input one validity byte per node and one per cell; for unstructured input the renderable
-   * cells, their degrees, face neighbours and a scalar per point) and the per-frame cell state
-   * (depth key, screen box, activity, face masks, order). The final image buffers are not
-   * counted.
+   * cells, their degrees, face neighbours and a scalar per point), the world box of each cell's
+   * control points (kept across frames) and the per-frame cell state (depth key, screen box,
+   * activity, face masks, order). The final image buffers are not counted.
    */
   vtkIdType GetStateMemorySize();
 

@@ -13,6 +13,7 @@
 //   1 - (1 - a)^(1/N); None composites its segments at the raw opacity;
 // - a face shared by two cells is computed once (the second takes the first's fragments), with
 //   the image the same bit for bit, also when the store of kept faces overflows;
+// - the screen box of a cell's world box holds that of its control points, no nearer;
 // - deferred mode (visibility cycles) gives the direct image bit for bit on cells already in
 //   order, also when its fragment store overflows and composites in batches.
 #include "bvCatmullRom.h"
@@ -394,8 +395,63 @@ void TestDeferred()
     s0.Composited);
 }
 
+// The screen box of a cell's world box (BoxBounds, what the mapper keeps across frames)
+// holds the box of its control points (CellBounds) and its depth is no larger, for warped
+// cells under oblique perspective and parallel views, also reaching behind the near plane.
+void TestBoxBounds()
+{
+  int checked = 0, full = 0;
+  for (int view = 0; view < 3; ++view)
+  {
+    bv::Frame frame;
+    const glm::dvec3 eye =
+      view == 2 ? glm::dvec3(0.5, 0.5, 0.55) : glm::dvec3(-1.5, -1.0, 2.5); // 2: inside
+    const glm::dmat4 v = glm::lookAt(eye, glm::dvec3(0.5, 0.5, 0.2), glm::dvec3(0, 0, 1));
+    const glm::dmat4 p = view == 1 ? glm::ortho(-1.5, 1.5, -1.5, 1.5, 0.5, 8.0)
+                                   : glm::perspective(glm::radians(40.0), 1.0, 0.1, 8.0);
+    frame.Setup(97, 97, v, p);
+    std::vector<double> ctrl(256), scratch;
+    auto node = [](int i, int j, int k, int ch) { return Node(i, j, k, ch); };
+    auto ok = [](int, int, int) { return true; };
+    const int dims[3] = { N, N, N };
+    for (int k = 0; k + 1 < N; ++k)
+      for (int j = 0; j + 1 < N; ++j)
+        for (int i = 0; i + 1 < N; ++i)
+        {
+          bv::GridCellControlPoints(dims, i, j, k, 4, 1.0, nullptr, node, ok, ctrl.data(), scratch);
+          double lo[3] = { 1e300, 1e300, 1e300 }, hi[3] = { -1e300, -1e300, -1e300 };
+          for (int c = 0; c < 64; ++c)
+            for (int a = 0; a < 3; ++a)
+            {
+              lo[a] = std::min(lo[a], ctrl[4 * c + a]);
+              hi[a] = std::max(hi[a], ctrl[4 * c + a]);
+            }
+          bv::PixelRect tight, loose;
+          double tightDepth = 0.0, looseDepth = 0.0;
+          BV_CHECK(
+            bv::CellRenderer::CellBounds(ctrl.data(), frame, frame.Bounds(), tight, tightDepth),
+            "cell %d %d %d: control points not finite", i, j, k);
+          bv::CellRenderer::BoxBounds(lo, hi, frame, frame.Bounds(), loose, looseDepth);
+          BV_CHECK(looseDepth <= tightDepth, "view %d cell %d %d %d: depth %g > %g", view, i, j, k,
+            looseDepth, tightDepth);
+          if (!tight.Empty())
+          {
+            BV_CHECK(loose.X0 <= tight.X0 && loose.Y0 <= tight.Y0 && loose.X1 >= tight.X1 &&
+                loose.Y1 >= tight.Y1,
+              "view %d cell %d %d %d: box [%d %d %d %d] misses [%d %d %d %d]", view, i, j, k,
+              loose.X0, loose.Y0, loose.X1, loose.Y1, tight.X0, tight.Y0, tight.X1, tight.Y1);
+            ++checked;
+          }
+          if (loose.X0 == 0 && loose.Y0 == 0 && loose.X1 == 97 && loose.Y1 == 97)
+            ++full;
+        }
+  }
+  BV_CHECK(checked > 100 && full > 0, "%d boxes checked, %d of the whole image", checked, full);
+}
+
 int main()
 {
+  TestBoxBounds();
   TestSharedFaces();
   TestDeferred();
   TestEarlyTermination();

@@ -463,10 +463,11 @@ void TestProgressAndAbort()
     "progress: " << progress->Calls << " calls, last " << progress->Last);
   const vtkIdType full = mapper->GetNumberOfCellsRendered();
   CHECK(starts == 1 && ends == 1, "render events: " << starts << " starts, " << ends << " ends");
-  // Memory linear in the input and small: bytes of mapper state per cell of a 11^3-cell grid.
+  // Memory linear in the input and small: bytes of mapper state per cell of a 11^3-cell grid,
+  // within the performance goal's 64 (about 26 per frame, 24 for the cells' world boxes).
   const double perCell = double(mapper->GetStateMemorySize()) / 1331.0;
   std::cout << "mapper state: " << perCell << " bytes per cell (structured input)\n";
-  CHECK(perCell > 10.0 && perCell <= 32.0, "mapper state " << perCell << " bytes per cell");
+  CHECK(perCell > 34.0 && perCell <= 64.0, "mapper state " << perCell << " bytes per cell");
   vtkNew<Aborter> abort;
   abort->AbortAt = 0.5;
   const unsigned long tag = mapper->AddObserver(vtkCommand::ProgressEvent, abort);
