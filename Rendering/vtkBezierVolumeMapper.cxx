@@ -1240,9 +1240,12 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
       for (int64_t c : in.Order)
         meanHeight += in.Box[c].Y1 - in.Box[c].Y0;
       meanHeight /= std::max<size_t>(in.Order.size(), 1);
+      // One thread takes the whole image at once (bands would only render the cells across
+      // their cuts twice).
       int perThread = 1;
       constexpr int BandsPerThread = 4;
-      while (perThread < BandsPerThread && meanHeight * 8.0 * perThread * 2 * threads < H)
+      while (threads > 1 && perThread < BandsPerThread &&
+        meanHeight * 8.0 * perThread * 2 * threads < H)
         perThread *= 2;
       int bands = std::max(1, std::min(threads * perThread, H / 8));
       std::vector<int> cuts{ 0 };
