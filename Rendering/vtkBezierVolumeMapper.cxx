@@ -277,6 +277,7 @@ public:
 
   // Per frame.
   bv::Frame Frame;
+  std::vector<bv::Frame> PieceFrames; // the images of the order's pieces after the first
   std::vector<unsigned char> Image;
   std::vector<float> Key;
   std::vector<CompactRect> Box;
@@ -1228,26 +1229,46 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
       this->SortTime = Milliseconds(t1);
       this->UpdateProgress(0.2);
 
-      // Compositing: screen bands (split by the cells' row coverage), each visiting the cells
-      // in visibility order.
+      // Compositing, sort-last: the order is cut into pieces of about equal work, each
+      // composited into an image of its own. The order is a visibility order, so
+      // along every ray the segments of one piece lie in front of those of the next, and the
+      // images composite exactly, piece over piece (CompositeUnder). No cell is rendered twice
+      // (screen bands render every cell across a cut in both bands), but a piece cannot see
+      // the pixels that pieces in front of it saturated. Where an image per thread would take
+      // too much memory, the pieces are also cut into screen bands (split by the cells' row
+      // coverage). A cycle of the visibility order stays within one piece.
       const double t2 = vtkTimerLog::GetUniversalTime();
       const int threads = std::max(1, vtkSMPTools::GetEstimatedNumberOfThreads());
       const int H = frame.Height;
-      // The row coverage only estimates the work: where cells are small against the image,
-      // up to BandsPerThread bands per thread (taken as threads come free) balance it better
-      // at little duplicated work (a cell across a cut is rendered in both bands).
-      double meanHeight = 0.0;
-      for (int64_t c : in.Order)
-        meanHeight += in.Box[c].Y1 - in.Box[c].Y0;
-      meanHeight /= std::max<size_t>(in.Order.size(), 1);
-      // One thread takes the whole image at once (bands would only render the cells across
-      // their cuts twice).
-      int perThread = 1;
-      constexpr int BandsPerThread = 4;
-      while (threads > 1 && perThread < BandsPerThread &&
-        meanHeight * 8.0 * perThread * 2 * threads < H)
-        perThread *= 2;
-      int bands = std::max(1, std::min(threads * perThread, H / 8));
+      const size_t count = in.Order.size();
+      const size_t imageBytes =
+        static_cast<size_t>(frame.Width) * H * (sizeof(bv::Pixel) + 3 * sizeof(float));
+      constexpr size_t MaxImageBytes = size_t(256) << 20; // the pieces' images beyond the first
+      // Two pieces per thread, taken as threads come free, balance what the work estimate
+      // (below) misses.
+      constexpr int PiecesPerThread = 2;
+      const size_t wanted = static_cast<size_t>(threads > 1 ? threads * PiecesPerThread : 1);
+      const int pieces = static_cast<int>(std::max<size_t>(
+        1, std::min({ wanted, 1 + MaxImageBytes / std::max<size_t>(imageBytes, 1), count })));
+      int bands = std::max(1, std::min((threads + pieces - 1) / pieces, H / 8));
+      // Work of a cell: a fixed part (control points, faces' set-up; measured on the blunt fin
+      // at about that of 550 pixels of its box) and its box's pixels.
+      std::vector<size_t> starts{ 0 };
+      if (pieces > 1)
+      {
+        std::vector<double> work(count + 1, 0.0);
+        for (size_t o = 0; o < count; ++o)
+        {
+          const bv::PixelRect r = in.Box[in.Order[o]].Rect();
+          work[o + 1] =
+            work[o] + 550.0 + (r.Empty() ? 0.0 : static_cast<double>(r.X1 - r.X0) * (r.Y1 - r.Y0));
+        }
+        for (size_t o = 1; o < count && static_cast<int>(starts.size()) < pieces; ++o)
+          if (work[o] >= work[count] * starts.size() / pieces && in.Cycle[o - 1] != bv::InCycle)
+            starts.push_back(o);
+      }
+      starts.push_back(count);
+      const int used = static_cast<int>(starts.size()) - 1;
       std::vector<int> cuts{ 0 };
       if (bands > 1)
       {
@@ -1278,20 +1299,24 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
       }
       cuts.push_back(H);
       bands = static_cast<int>(cuts.size()) - 1;
-      std::vector<bv::CellRenderer> renderers(static_cast<size_t>(bands));
-      std::vector<bv::RenderStatistics> stats(static_cast<size_t>(bands));
-      std::vector<std::vector<double>> scratches(static_cast<size_t>(bands));
-      const size_t count = in.Order.size();
-      // The bands are taken by worker threads (std::thread, as many as vtkSMPTools has in the
-      // scope of vtkBezierVolumeThreads::Run) as they come free, each band visiting the whole
-      // order; this thread meanwhile reports progress and polls for an abort. (Chunks of the
-      // order with a barrier between them, for progress, left threads waiting at every chunk's
-      // end: a chunk is spatially clustered, and its work falls mostly in one band.)
-      // Progress in Steps steps of the bands' visits; the workers run at most two steps ahead
+      // The images of the pieces after the first: the frame's set-up, cleared.
+      in.PieceFrames.resize(static_cast<size_t>(used - 1));
+      for (bv::Frame& f : in.PieceFrames)
+        f = frame;
+      auto frameOf = [&](int piece) -> bv::Frame&
+      { return piece == 0 ? frame : in.PieceFrames[static_cast<size_t>(piece - 1)]; };
+      const int items = used * bands;
+      std::vector<bv::CellRenderer> renderers(static_cast<size_t>(items));
+      std::vector<bv::RenderStatistics> stats(static_cast<size_t>(items));
+      std::vector<std::vector<double>> scratches(static_cast<size_t>(items));
+      // The items (piece, band) are taken by worker threads (std::thread, as many as
+      // vtkSMPTools has in the scope of vtkBezierVolumeThreads::Run) as they come free; this
+      // thread meanwhile reports progress and polls for an abort.
+      // Progress in Steps steps of the items' visits; the workers run at most two steps ahead
       // of the step this thread has reported (so an abort takes effect within them).
       constexpr size_t Steps = 20;
       const size_t all = std::max<size_t>(count * static_cast<size_t>(bands), 1);
-      std::atomic<int> nextBand{ 0 };
+      std::atomic<int> nextItem{ 0 };
       std::atomic<size_t> visited{ 0 }, allowed{ 2 * all / Steps };
       std::atomic<bool> stop{ false };
       std::mutex lock;
@@ -1318,15 +1343,17 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
         try
         {
           double ctrl[256];
-          for (int b = nextBand++; b < bands && !stop.load(std::memory_order_relaxed);
-               b = nextBand++)
+          for (int item = nextItem++; item < items && !stop.load(std::memory_order_relaxed);
+               item = nextItem++)
           {
+            const int piece = item / bands, b = item % bands;
+            bv::Frame& image = frameOf(piece);
             const bv::PixelRect band{ 0, cuts[b], frame.Width, cuts[b + 1] };
-            bv::CellRenderer& renderer = renderers[b];
-            // Counted on this thread's stack: adjacent bands' counters share cache lines.
-            bv::RenderStatistics st = stats[b];
+            bv::CellRenderer& renderer = renderers[item];
+            // Counted on this thread's stack: adjacent items' counters share cache lines.
+            bv::RenderStatistics st = stats[item];
             size_t since = 0;
-            for (size_t o = 0; o < count; ++o)
+            for (size_t o = starts[piece]; o < starts[piece + 1]; ++o)
             {
               if (++since == 64)
               {
@@ -1340,24 +1367,25 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
               if (in.Cycle[o] != bv::NotInCycle && !renderer.IsDeferred())
                 renderer.BeginDeferred();
               if (!in.Box[c].Rect().Intersect(band).Empty() &&
-                in.ControlPoints(c, trilinear, beta, limit, ctrl, scratches[b]))
+                in.ControlPoints(c, trilinear, beta, limit, ctrl, scratches[item]))
               {
                 // A cell is counted (rendered or culled) once: by the band holding the top row
                 // of its screen bounds, or where it has none, the first band its box reaches.
                 const long long cells = st.Cells, culled = st.Culled;
-                renderer.RenderCell(ctrl, table, settings, frame, band, st);
+                renderer.RenderCell(ctrl, table, settings, image, band, st);
                 const bv::PixelRect& fb = renderer.GetFrameBox();
-                if (fb.Empty() ? in.Box[c].Y0 < band.Y0 : (fb.Y0 < band.Y0 || fb.Y0 >= band.Y1))
+                if (bands > 1 &&
+                  (fb.Empty() ? in.Box[c].Y0 < band.Y0 : (fb.Y0 < band.Y0 || fb.Y0 >= band.Y1)))
                 {
                   st.Cells = cells;
                   st.Culled = culled;
                 }
               }
               if (in.Cycle[o] == bv::EndOfCycle)
-                renderer.FlushDeferred(frame);
+                renderer.FlushDeferred(image);
             }
             advance(since);
-            stats[b] = st;
+            stats[item] = st;
           }
         }
         catch (...)
@@ -1372,7 +1400,7 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
         --running;
         wake.notify_one();
       };
-      const int workers = std::max(1, std::min(threads, bands));
+      const int workers = std::max(1, std::min(threads, items));
       std::vector<std::thread> pool;
       pool.reserve(static_cast<size_t>(workers));
       // A joinable std::thread must not be destroyed: should this thread throw (a thread that
@@ -1432,6 +1460,22 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
         t.join();
       if (failure)
         std::rethrow_exception(failure);
+      // The pieces' images, front to back: each under those before it.
+      if (used > 1 && !aborted)
+      {
+        const vtkIdType n = static_cast<vtkIdType>(frame.Color.size());
+        vtkSMPTools::For(0, n,
+          [&](vtkIdType begin, vtkIdType end)
+          {
+            for (vtkIdType p = begin; p < end; ++p)
+              for (const bv::Frame& f : in.PieceFrames)
+              {
+                bv::CompositeUnder(frame.Color[p], f.Color[p]);
+                if (!(frame.FrontDepth[p] < std::numeric_limits<float>::infinity()))
+                  frame.FrontDepth[p] = f.FrontDepth[p];
+              }
+          });
+      }
       this->UpdateProgress(1.0);
       bv::RenderStatistics total;
       for (const auto& s : stats)

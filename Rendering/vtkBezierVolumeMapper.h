@@ -47,8 +47,9 @@
  * early termination, and drawn through vtkRayCastImageDisplayHelper. The image is computed at
  * the viewport size divided by ImageSampleDistance; AutoAdjustSampleDistances adapts it to the
  * volume's AllocatedRenderTime as VTK's other software mappers do. Work runs on vtkSMPTools
- * threads (screen bands, each composited in visibility order), reports progress and stops when
- * the render window asks to abort.
+ * threads (sort-last: consecutive pieces of the visibility order, each composited into an image
+ * of its own, then piece over piece), reports progress and stops when the render window asks
+ * to abort.
  *
  * RenderMethod REFERENCE replaces the forward differences by the reference renderer
  * (bvReferenceIntegrator.h): per pixel, the ray's exact intervals inside every cell by Newton

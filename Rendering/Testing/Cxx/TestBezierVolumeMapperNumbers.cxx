@@ -5,6 +5,8 @@
 //    Physical mode, 1 - (1 - a)^(ds/u) at each covered pixel within 1% (ds its ray's path);
 // 3. a single cell in PerLayer mode gives alpha_voxel; MinZ and Topological agree on it;
 // 4. bad input: clear messages, no crash (no scalars, cell scalars, 2-D grid, mixed cells).
+// 5. progress is monotone, an abort stops the render; the state is a few dozen bytes per cell;
+// 6. threads: the sort-last pieces give the one-thread image, with the same work.
 #include "vtkBezierVolumeMapper.h"
 #include "vtkBezierVolumeSource.h"
 #include "vtkCallbackCommand.h"
@@ -585,8 +587,51 @@ void TestBadInput()
 }
 } // namespace
 
+// 6. Threads: the order composited in pieces, one image each, then piece over piece, gives the
+// one-thread image (to float rounding) with the same work: no cell rendered twice.
+void TestThreads()
+{
+  vtkNew<vtkBezierVolumeSource> source;
+  source->SetShapeToWarpedGrid();
+  source->SetDimensions(13, 13, 13);
+  auto property = HueRampProperty(0.0, 1.0, 0.5, 0.4);
+  View view;
+  view.Camera->SetPosition(2.2, -1.6, 2.4);
+  view.Camera->SetFocalPoint(0.5, 0.5, 0.5);
+  view.Camera->SetClippingRange(0.5, 10);
+  vtkNew<vtkBezierVolumeMapper> mapper;
+  mapper->SetInputConnection(source->GetOutputPort());
+  vtkNew<vtkFloatArray> one, many;
+  mapper->SetNumberOfThreads(1);
+  CHECK(Render(mapper, property, view, one), "threads: RenderImage failed on 1 thread");
+  const vtkIdType cells = mapper->GetNumberOfCellsRendered();
+  const vtkIdType samples = mapper->GetNumberOfSamples();
+  const vtkIdType segments = mapper->GetNumberOfSegmentsComposited();
+  double sum = 0.0;
+  for (vtkIdType i = 0; i < one->GetNumberOfValues(); ++i)
+    sum += one->GetValue(i);
+  CHECK(cells > 1000 && sum > 100.0, "threads: " << cells << " cells, image sum " << sum);
+  for (int threads : { 2, 3, 5 })
+  {
+    mapper->SetNumberOfThreads(threads);
+    CHECK(Render(mapper, property, view, many), "threads: RenderImage failed on " << threads);
+    double worst = 0.0;
+    for (vtkIdType i = 0; i < one->GetNumberOfValues(); ++i)
+      worst = std::max(worst, std::fabs(double(one->GetValue(i)) - many->GetValue(i)));
+    std::cout << threads << " threads: worst difference " << worst << " from 1 thread\n";
+    CHECK(worst < 1e-5, threads << " threads: worst difference " << worst);
+    CHECK(mapper->GetNumberOfCellsRendered() == cells && mapper->GetNumberOfSamples() == samples &&
+        mapper->GetNumberOfSegmentsComposited() == segments,
+      threads << " threads: " << mapper->GetNumberOfCellsRendered() << " cells, "
+              << mapper->GetNumberOfSamples() << " samples, "
+              << mapper->GetNumberOfSegmentsComposited() << " segments; 1 thread: " << cells << ", "
+              << samples << ", " << segments);
+  }
+}
+
 int TestBezierVolumeMapperNumbers(int, char*[])
 {
+  TestThreads();
   TestStructuredEqualsBezier();
   TestDegreesAndGrey();
   TestSlab();

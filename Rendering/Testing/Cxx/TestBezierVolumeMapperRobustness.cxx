@@ -365,8 +365,8 @@ void TestCameras()
     // millions of pixels wide. The part of a cell within the image keeps its density (at most
     // MaximumStepsPerAxis steps across the image), so the image stays as close to the reference
     // at every zoom, and the work per cell is bounded by the pixels it covers: at most
-    // MaximumStepsPerAxis sheets, each evaluated over the image only (one thread: 4 screen
-    // bands of 8 rows, so the tiles' overhang dominates: at most 8 samples per pixel and sheet).
+    // MaximumStepsPerAxis sheets, each evaluated over the image only (one thread: one screen
+    // band, and the tiles' overhang dominates: at most 8 samples per pixel and sheet).
     // Capping the steps per cell instead gave 22.4 M samples and 48.7 dB at 0.05 (now 6.6 M,
     // 48.8 dB, and 0.5-0.7 M samples, 58.8 dB deeper in).
     Camera cam(2.5, -2.0, 3.0);
@@ -445,8 +445,18 @@ void TestVisibilityCycle()
     vtkNew<vtkFloatArray> fd, minz, ref;
     auto mapper = Mapper(ring, m);
     bool ok[3] = { false, false, false };
+    mapper->SetNumberOfThreads(3);
     const double sum = Render(mapper, cam, 96, ok[0], fd, property);
     const vtkIdType inCycles = mapper->GetNumberOfCellsInCycles();
+    // The threads' pieces of the order never cut a cycle: the one-thread image.
+    vtkNew<vtkFloatArray> one;
+    bool okOne = false;
+    mapper->SetNumberOfThreads(1);
+    Render(mapper, cam, 96, okOne, one, property);
+    double worst = 0.0;
+    for (vtkIdType i = 0; i < one->GetNumberOfValues(); ++i)
+      worst = std::max(worst, std::fabs(double(one->GetValue(i)) - fd->GetValue(i)));
+    BVM_CHECK(okOne && worst < 1e-5, "twisted ring: 3 threads differ from 1 by %g", worst);
     mapper->SetSortModeToMinZ();
     Render(mapper, cam, 96, ok[1], minz, property);
     mapper->SetRenderMethodToReference();
