@@ -112,17 +112,6 @@ inline void CompositeUnder(Pixel& p, float r, float g, float b, float alpha)
   p.A += t;
 }
 
-/// The same for a pixel composited separately from samples behind all of p's (premultiplied):
-/// p becomes p over back.
-inline void CompositeUnder(Pixel& p, const Pixel& back)
-{
-  const float t = 1.f - p.A;
-  p.R += t * back.R;
-  p.G += t * back.G;
-  p.B += t * back.B;
-  p.A += t * back.A;
-}
-
 } // namespace bv
 
 #endif

@@ -277,7 +277,6 @@ public:
 
   // Per frame.
   bv::Frame Frame;
-  std::vector<bv::Frame> PieceFrames; // the images of the order's pieces after the first
   std::vector<unsigned char> Image;
   std::vector<float> Key;
   std::vector<CompactRect> Box;
@@ -1229,48 +1228,20 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
       this->SortTime = Milliseconds(t1);
       this->UpdateProgress(0.2);
 
-      // Compositing, sort-last: the order is cut into pieces of about equal work, each
-      // composited into an image of its own. The order is a visibility order, so
-      // along every ray the segments of one piece lie in front of those of the next, and the
-      // images composite exactly, piece over piece (CompositeUnder). No cell is rendered twice
-      // (screen bands render every cell across a cut in both bands), but a piece cannot see
-      // the pixels that pieces in front of it saturated. Where an image per thread would take
-      // too much memory, the pieces are also cut into screen bands (split by the cells' row
-      // coverage). A cycle of the visibility order stays within one piece.
+      // Compositing: screen bands, one per thread (split by the cells' row coverage), each
+      // visiting the cells in visibility order, so every pixel is composited in order by one
+      // thread and the image does not depend on the threads. A thread that runs out of work
+      // takes the lower half of the rows of a band still running, from the cell that band has
+      // reached on: the band hands them over between two batches of cells (never inside a
+      // visibility cycle), so those rows have had the cells before that from it, and the rest
+      // from the thread that took them. A cell across a cut is rendered in both bands.
       const double t2 = vtkTimerLog::GetUniversalTime();
       const int threads = std::max(1, vtkSMPTools::GetEstimatedNumberOfThreads());
       const int H = frame.Height;
       const size_t count = in.Order.size();
-      const size_t imageBytes =
-        static_cast<size_t>(frame.Width) * H * (sizeof(bv::Pixel) + 3 * sizeof(float));
-      constexpr size_t MaxImageBytes = size_t(256) << 20; // the pieces' images beyond the first
-      // Two pieces per thread, taken as threads come free, balance what the work estimate
-      // (below) misses.
-      constexpr int PiecesPerThread = 2;
-      const size_t wanted = static_cast<size_t>(threads > 1 ? threads * PiecesPerThread : 1);
-      const int pieces = static_cast<int>(std::max<size_t>(
-        1, std::min({ wanted, 1 + MaxImageBytes / std::max<size_t>(imageBytes, 1), count })));
-      int bands = std::max(1, std::min((threads + pieces - 1) / pieces, H / 8));
-      // Work of a cell: a fixed part (control points, faces' set-up; measured on the blunt fin
-      // at about that of 550 pixels of its box) and its box's pixels.
-      std::vector<size_t> starts{ 0 };
-      if (pieces > 1)
-      {
-        std::vector<double> work(count + 1, 0.0);
-        for (size_t o = 0; o < count; ++o)
-        {
-          const bv::PixelRect r = in.Box[in.Order[o]].Rect();
-          work[o + 1] =
-            work[o] + 550.0 + (r.Empty() ? 0.0 : static_cast<double>(r.X1 - r.X0) * (r.Y1 - r.Y0));
-        }
-        for (size_t o = 1; o < count && static_cast<int>(starts.size()) < pieces; ++o)
-          if (work[o] >= work[count] * starts.size() / pieces && in.Cycle[o - 1] != bv::InCycle)
-            starts.push_back(o);
-      }
-      starts.push_back(count);
-      const int used = static_cast<int>(starts.size()) - 1;
+      const int initial = std::max(1, std::min(threads, H / 8));
       std::vector<int> cuts{ 0 };
-      if (bands > 1)
+      if (initial > 1)
       {
         std::vector<double> rows(static_cast<size_t>(H) + 1, 0.0);
         for (int64_t c : in.Order)
@@ -1290,35 +1261,86 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
           total += run;
         }
         double acc = 0.0;
-        for (int y = 0; y < H && static_cast<int>(cuts.size()) < bands; ++y)
+        for (int y = 0; y < H && static_cast<int>(cuts.size()) < initial; ++y)
         {
           acc += rows[y];
-          if (acc >= total * cuts.size() / bands && y + 1 > cuts.back())
+          if (acc >= total * cuts.size() / initial && y + 1 > cuts.back())
             cuts.push_back(y + 1);
         }
       }
       cuts.push_back(H);
-      bands = static_cast<int>(cuts.size()) - 1;
-      // The images of the pieces after the first: the frame's set-up, cleared.
-      in.PieceFrames.resize(static_cast<size_t>(used - 1));
-      for (bv::Frame& f : in.PieceFrames)
-        f = frame;
-      auto frameOf = [&](int piece) -> bv::Frame&
-      { return piece == 0 ? frame : in.PieceFrames[static_cast<size_t>(piece - 1)]; };
-      const int items = used * bands;
-      std::vector<bv::CellRenderer> renderers(static_cast<size_t>(items));
-      std::vector<bv::RenderStatistics> stats(static_cast<size_t>(items));
-      std::vector<std::vector<double>> scratches(static_cast<size_t>(items));
-      // The items (piece, band) are taken by worker threads (std::thread, as many as
-      // vtkSMPTools has in the scope of vtkBezierVolumeThreads::Run) as they come free; this
-      // thread meanwhile reports progress and polls for an abort.
-      // Progress in Steps steps of the items' visits; the workers run at most two steps ahead
-      // of the step this thread has reported (so an abort takes effect within them).
-      constexpr size_t Steps = 20;
-      const size_t all = std::max<size_t>(count * static_cast<size_t>(bands), 1);
-      std::atomic<int> nextItem{ 0 };
-      std::atomic<size_t> visited{ 0 }, allowed{ 2 * all / Steps };
+      // A band: its rows and the first cell not yet taken, guarded by the claim lock.
+      struct Band
+      {
+        int Y0, Y1;
+        size_t Next;
+        bool Started = false, Running = false;
+        bv::CellRenderer Renderer;
+        bv::RenderStatistics Stats;
+        std::vector<double> Scratch;
+      };
+      std::vector<std::unique_ptr<Band>> bands;
+      for (size_t i = 0; i + 1 < cuts.size(); ++i)
+        bands.push_back(std::unique_ptr<Band>(new Band{ cuts[i], cuts[i + 1], 0 }));
+      std::mutex claimLock;
+      std::condition_variable spare; // idle threads: a band to take, or nothing left to split
+      int idle = 0;
+      constexpr size_t Batch = 64; // cells taken at once
+      constexpr int MinRows = 8;   // rows of a band at least, after a split
+      auto splittable = [&](const Band& b)
+      { return b.Running && b.Y1 - b.Y0 >= 2 * MinRows && count - b.Next >= 2 * Batch; };
       std::atomic<bool> stop{ false };
+      // A band for a thread: one not started, else one handed over by a running band (null
+      // when no band can be split any more).
+      auto take = [&]() -> Band*
+      {
+        std::unique_lock<std::mutex> guard(claimLock);
+        for (;;)
+        {
+          for (auto& b : bands)
+            if (!b->Started)
+            {
+              b->Started = b->Running = true;
+              return b.get();
+            }
+          bool any = false;
+          for (auto& b : bands)
+            any = any || splittable(*b);
+          if (!any || stop.load())
+            return nullptr;
+          ++idle;
+          spare.wait(guard);
+          --idle;
+        }
+      };
+      // The next batch [first, last) of band b and its rows; a thread waits idle: the lower
+      // half of b's rows becomes a band of its own from here on.
+      auto claim = [&](Band& b, size_t& first, size_t& last) -> bv::PixelRect
+      {
+        std::lock_guard<std::mutex> guard(claimLock);
+        if (idle > 0 && splittable(b))
+        {
+          const int mid = (b.Y0 + b.Y1) / 2;
+          bands.push_back(std::unique_ptr<Band>(new Band{ mid, b.Y1, b.Next }));
+          b.Y1 = mid;
+        }
+        first = b.Next;
+        last = std::min(count, first + Batch);
+        while (last < count && in.Cycle[last - 1] == bv::InCycle)
+          ++last; // a cycle's segments are composited at its end: within one batch
+        b.Next = last;
+        if (first >= last)
+          b.Running = false;
+        if (idle > 0)
+          spare.notify_all();
+        return bv::PixelRect{ 0, b.Y0, frame.Width, b.Y1 };
+      };
+      // Progress in Steps steps of the rows' cells (a batch of n cells in a band of r rows
+      // advances it by n r); the workers run at most two steps ahead of the step this thread
+      // has reported (so an abort takes effect within them).
+      constexpr size_t Steps = 20;
+      const size_t all = std::max<size_t>(count * static_cast<size_t>(H), 1);
+      std::atomic<size_t> visited{ 0 }, allowed{ 2 * all / Steps };
       std::mutex lock;
       std::condition_variable wake; // this thread: a step done, or a worker finished
       std::condition_variable gate; // the workers: allowed raised, or stop
@@ -1338,80 +1360,82 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
           gate.wait(guard, [&] { return v <= allowed.load() || stop.load(); });
         }
       };
+      auto halt = [&]()
+      {
+        {
+          std::lock_guard<std::mutex> guard(lock);
+          stop = true;
+          gate.notify_all();
+        }
+        std::lock_guard<std::mutex> guard(claimLock);
+        spare.notify_all();
+      };
       auto work = [&]()
       {
         try
         {
           double ctrl[256];
-          for (int item = nextItem++; item < items && !stop.load(std::memory_order_relaxed);
-               item = nextItem++)
+          for (Band* b = take(); b; b = take())
           {
-            const int piece = item / bands, b = item % bands;
-            bv::Frame& image = frameOf(piece);
-            const bv::PixelRect band{ 0, cuts[b], frame.Width, cuts[b + 1] };
-            bv::CellRenderer& renderer = renderers[item];
-            // Counted on this thread's stack: adjacent items' counters share cache lines.
-            bv::RenderStatistics st = stats[item];
-            size_t since = 0;
-            for (size_t o = starts[piece]; o < starts[piece + 1]; ++o)
+            bv::CellRenderer& renderer = b->Renderer;
+            // Counted on this thread's stack: adjacent bands' counters share cache lines.
+            bv::RenderStatistics st = b->Stats;
+            for (;;)
             {
-              if (++since == 64)
+              size_t first = 0, last = 0;
+              const bv::PixelRect band = claim(*b, first, last);
+              if (first >= last || stop.load(std::memory_order_relaxed))
+                break;
+              for (size_t o = first; o < last; ++o)
               {
-                advance(since);
-                since = 0;
-                if (stop.load(std::memory_order_relaxed))
-                  break;
-              }
-              const int64_t c = in.Order[o];
-              // The cells of a visibility cycle: their segments sorted per pixel at its end.
-              if (in.Cycle[o] != bv::NotInCycle && !renderer.IsDeferred())
-                renderer.BeginDeferred();
-              if (!in.Box[c].Rect().Intersect(band).Empty() &&
-                in.ControlPoints(c, trilinear, beta, limit, ctrl, scratches[item]))
-              {
-                // A cell is counted (rendered or culled) once: by the band holding the top row
-                // of its screen bounds, or where it has none, the first band its box reaches.
-                const long long cells = st.Cells, culled = st.Culled;
-                renderer.RenderCell(ctrl, table, settings, image, band, st);
-                const bv::PixelRect& fb = renderer.GetFrameBox();
-                if (bands > 1 &&
-                  (fb.Empty() ? in.Box[c].Y0 < band.Y0 : (fb.Y0 < band.Y0 || fb.Y0 >= band.Y1)))
+                const int64_t c = in.Order[o];
+                // The cells of a visibility cycle: their segments sorted per pixel at its end.
+                if (in.Cycle[o] != bv::NotInCycle && !renderer.IsDeferred())
+                  renderer.BeginDeferred();
+                if (!in.Box[c].Rect().Intersect(band).Empty() &&
+                  in.ControlPoints(c, trilinear, beta, limit, ctrl, b->Scratch))
                 {
-                  st.Cells = cells;
-                  st.Culled = culled;
+                  // A cell is counted (rendered or culled) once: by the band holding the top
+                  // row of its screen bounds, or where it has none, the first band its box
+                  // reaches.
+                  const long long cells = st.Cells, culled = st.Culled;
+                  renderer.RenderCell(ctrl, table, settings, frame, band, st);
+                  const bv::PixelRect& fb = renderer.GetFrameBox();
+                  if (fb.Empty() ? in.Box[c].Y0 < band.Y0 : (fb.Y0 < band.Y0 || fb.Y0 >= band.Y1))
+                  {
+                    st.Cells = cells;
+                    st.Culled = culled;
+                  }
                 }
+                if (in.Cycle[o] == bv::EndOfCycle)
+                  renderer.FlushDeferred(frame);
               }
-              if (in.Cycle[o] == bv::EndOfCycle)
-                renderer.FlushDeferred(image);
+              advance((last - first) * static_cast<size_t>(band.Y1 - band.Y0));
             }
-            advance(since);
-            stats[item] = st;
+            b->Stats = st;
           }
         }
         catch (...)
         {
-          std::lock_guard<std::mutex> guard(lock);
-          if (!failure)
-            failure = std::current_exception();
-          stop = true;
-          gate.notify_all();
+          {
+            std::lock_guard<std::mutex> guard(lock);
+            if (!failure)
+              failure = std::current_exception();
+          }
+          halt();
         }
         std::lock_guard<std::mutex> guard(lock);
         --running;
         wake.notify_one();
       };
-      const int workers = std::max(1, std::min(threads, items));
+      const int workers = threads;
       std::vector<std::thread> pool;
       pool.reserve(static_cast<size_t>(workers));
       // A joinable std::thread must not be destroyed: should this thread throw (a thread that
       // cannot be started, a progress observer), the workers are stopped and joined first.
       auto stopAndJoin = [&]()
       {
-        {
-          std::lock_guard<std::mutex> guard(lock);
-          stop = true;
-          gate.notify_all();
-        }
+        halt();
         for (std::thread& t : pool)
           if (t.joinable())
             t.join();
@@ -1442,8 +1466,8 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
             if (!stop &&
               ((abortWindow && abortWindow->CheckAbortStatus()) || this->GetAbortExecute()))
             {
-              stop = true;
               aborted = true;
+              halt();
             }
             std::lock_guard<std::mutex> guard(lock);
             allowed = (step + 2) * all / Steps;
@@ -1460,26 +1484,10 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
         t.join();
       if (failure)
         std::rethrow_exception(failure);
-      // The pieces' images, front to back: each under those before it.
-      if (used > 1 && !aborted)
-      {
-        const vtkIdType n = static_cast<vtkIdType>(frame.Color.size());
-        vtkSMPTools::For(0, n,
-          [&](vtkIdType begin, vtkIdType end)
-          {
-            for (vtkIdType p = begin; p < end; ++p)
-              for (const bv::Frame& f : in.PieceFrames)
-              {
-                bv::CompositeUnder(frame.Color[p], f.Color[p]);
-                if (!(frame.FrontDepth[p] < std::numeric_limits<float>::infinity()))
-                  frame.FrontDepth[p] = f.FrontDepth[p];
-              }
-          });
-      }
       this->UpdateProgress(1.0);
       bv::RenderStatistics total;
-      for (const auto& s : stats)
-        total.Add(s);
+      for (const auto& b : bands)
+        total.Add(b->Stats);
       this->NumberOfCellsRendered = total.Cells;
       this->NumberOfCellsCulled = total.Culled;
       this->NumberOfSamples = total.Samples;

@@ -47,9 +47,9 @@
  * early termination, and drawn through vtkRayCastImageDisplayHelper. The image is computed at
  * the viewport size divided by ImageSampleDistance; AutoAdjustSampleDistances adapts it to the
  * volume's AllocatedRenderTime as VTK's other software mappers do. Work runs on vtkSMPTools
- * threads (sort-last: consecutive pieces of the visibility order, each composited into an image
- * of its own, then piece over piece), reports progress and stops when the render window asks
- * to abort.
+ * threads (screen bands, each composited in visibility order, split between threads as they
+ * run out of work; the image does not depend on the threads), reports progress and stops when
+ * the render window asks to abort.
  *
  * RenderMethod REFERENCE replaces the forward differences by the reference renderer
  * (bvReferenceIntegrator.h): per pixel, the ray's exact intervals inside every cell by Newton

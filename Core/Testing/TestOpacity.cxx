@@ -60,23 +60,6 @@ int main()
   BV_CHECK_NEAR(p.G, G, 1e-6, "G");
   BV_CHECK_NEAR(p.B, B, 1e-6, "B");
   BV_CHECK_NEAR(p.A, A, 1e-6, "A");
-  // Sort-last: the samples composited in pieces, each into a pixel of its own, and the pieces
-  // composited front to back give the same pixel, however the sequence is cut.
-  for (int cut0 = 0; cut0 <= 3; ++cut0)
-    for (int cut1 = cut0; cut1 <= 3; ++cut1)
-    {
-      bv::Pixel piece[3];
-      for (int i = 0; i < 3; ++i)
-        bv::CompositeUnder(
-          piece[i < cut0 ? 0 : (i < cut1 ? 1 : 2)], c[i][0], c[i][1], c[i][2], c[i][3]);
-      bv::Pixel front = piece[0];
-      bv::CompositeUnder(front, piece[1]);
-      bv::CompositeUnder(front, piece[2]);
-      BV_CHECK(std::fabs(front.R - p.R) < 1e-6f && std::fabs(front.G - p.G) < 1e-6f &&
-          std::fabs(front.B - p.B) < 1e-6f && std::fabs(front.A - p.A) < 1e-6f,
-        "pieces cut at %d, %d: %g %g %g %g, not %g %g %g %g", cut0, cut1, front.R, front.G, front.B,
-        front.A, p.R, p.G, p.B, p.A);
-    }
   // Early termination: saturated after enough opaque samples.
   bv::Pixel q;
   int steps = 0;

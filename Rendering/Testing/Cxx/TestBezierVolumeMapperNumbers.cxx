@@ -6,7 +6,7 @@
 // 3. a single cell in PerLayer mode gives alpha_voxel; MinZ and Topological agree on it;
 // 4. bad input: clear messages, no crash (no scalars, cell scalars, 2-D grid, mixed cells).
 // 5. progress is monotone, an abort stops the render; the state is a few dozen bytes per cell;
-// 6. threads: the sort-last pieces give the one-thread image, with the same work.
+// 6. threads: the one-thread image bit for bit, every cell counted once.
 #include "vtkBezierVolumeMapper.h"
 #include "vtkBezierVolumeSource.h"
 #include "vtkCallbackCommand.h"
@@ -587,8 +587,9 @@ void TestBadInput()
 }
 } // namespace
 
-// 6. Threads: the order composited in pieces, one image each, then piece over piece, gives the
-// one-thread image (to float rounding) with the same work: no cell rendered twice.
+// 6. Threads: every pixel is composited in visibility order by one thread, also where a thread
+// hands rows over to another between two batches of cells: the one-thread image bit for bit,
+// every cell counted once (a cell across two bands is rendered in both: at least the samples).
 void TestThreads()
 {
   vtkNew<vtkBezierVolumeSource> source;
@@ -606,26 +607,24 @@ void TestThreads()
   CHECK(Render(mapper, property, view, one), "threads: RenderImage failed on 1 thread");
   const vtkIdType cells = mapper->GetNumberOfCellsRendered();
   const vtkIdType samples = mapper->GetNumberOfSamples();
-  const vtkIdType segments = mapper->GetNumberOfSegmentsComposited();
   double sum = 0.0;
   for (vtkIdType i = 0; i < one->GetNumberOfValues(); ++i)
     sum += one->GetValue(i);
   CHECK(cells > 1000 && sum > 100.0, "threads: " << cells << " cells, image sum " << sum);
-  for (int threads : { 2, 3, 5 })
+  for (int threads : { 2, 3, 5, 16 })
   {
     mapper->SetNumberOfThreads(threads);
     CHECK(Render(mapper, property, view, many), "threads: RenderImage failed on " << threads);
-    double worst = 0.0;
+    vtkIdType differ = 0;
     for (vtkIdType i = 0; i < one->GetNumberOfValues(); ++i)
-      worst = std::max(worst, std::fabs(double(one->GetValue(i)) - many->GetValue(i)));
-    std::cout << threads << " threads: worst difference " << worst << " from 1 thread\n";
-    CHECK(worst < 1e-5, threads << " threads: worst difference " << worst);
-    CHECK(mapper->GetNumberOfCellsRendered() == cells && mapper->GetNumberOfSamples() == samples &&
-        mapper->GetNumberOfSegmentsComposited() == segments,
+      differ += one->GetValue(i) != many->GetValue(i) ? 1 : 0;
+    std::cout << threads << " threads: " << differ << " values differ from 1 thread, "
+              << mapper->GetNumberOfSamples() << " samples (1 thread: " << samples << ")\n";
+    CHECK(differ == 0, threads << " threads: " << differ << " values differ from 1 thread");
+    CHECK(mapper->GetNumberOfCellsRendered() == cells && mapper->GetNumberOfSamples() >= samples,
       threads << " threads: " << mapper->GetNumberOfCellsRendered() << " cells, "
-              << mapper->GetNumberOfSamples() << " samples, "
-              << mapper->GetNumberOfSegmentsComposited() << " segments; 1 thread: " << cells << ", "
-              << samples << ", " << segments);
+              << mapper->GetNumberOfSamples() << " samples; 1 thread: " << cells << ", "
+              << samples);
   }
 }
 

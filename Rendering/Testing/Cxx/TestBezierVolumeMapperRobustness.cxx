@@ -448,7 +448,8 @@ void TestVisibilityCycle()
     mapper->SetNumberOfThreads(3);
     const double sum = Render(mapper, cam, 96, ok[0], fd, property);
     const vtkIdType inCycles = mapper->GetNumberOfCellsInCycles();
-    // The threads' pieces of the order never cut a cycle: the one-thread image.
+    // Threads hand rows over between batches of cells, never inside a cycle: the one-thread
+    // image, bit for bit.
     vtkNew<vtkFloatArray> one;
     bool okOne = false;
     mapper->SetNumberOfThreads(1);
@@ -456,7 +457,7 @@ void TestVisibilityCycle()
     double worst = 0.0;
     for (vtkIdType i = 0; i < one->GetNumberOfValues(); ++i)
       worst = std::max(worst, std::fabs(double(one->GetValue(i)) - fd->GetValue(i)));
-    BVM_CHECK(okOne && worst < 1e-5, "twisted ring: 3 threads differ from 1 by %g", worst);
+    BVM_CHECK(okOne && worst == 0.0, "twisted ring: 3 threads differ from 1 by %g", worst);
     mapper->SetSortModeToMinZ();
     Render(mapper, cam, 96, ok[1], minz, property);
     mapper->SetRenderMethodToReference();
