@@ -1541,11 +1541,11 @@ private:
       case OpacityMode::Physical:
       {
         const double ds = (d1 - a.D) * static_cast<double>(frame.RayFactor[pix]);
-        alpha = -std::expm1(c[4] * ds / settings.UnitDistance);
+        alpha = OneMinusExp(c[4] * ds / settings.UnitDistance);
         break;
       }
       case OpacityMode::PerLayer:
-        alpha = -std::expm1(c[4] * t * std::fabs(b.W - a.W) / settings.Thickness);
+        alpha = OneMinusExp(c[4] * t * std::fabs(b.W - a.W) / settings.Thickness);
         break;
       default:
         alpha = c[3];

@@ -9,6 +9,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <vector>
 
 namespace bv
@@ -57,6 +59,48 @@ inline double PhysicalOpacity(double alpha, double ds, double unitDistance)
   if (alpha <= 0.0 || ds <= 0.0)
     return 0.0;
   return -std::expm1(std::log1p(-alpha) * (ds / unitDistance));
+}
+
+/**
+ * 1 - e^x for x <= 0 (the opacity of a segment of optical depth -x), inline, to about 1e-9
+ * relative (the opacity is composited in float; std::expm1 is a libm call, 4% of a frame):
+ * Taylor to x^8 where x > -1/4, else 1 - 2^k e^r with x = k ln 2 + r, |r| <= ln 2 / 2 (Taylor
+ * to r^8); 1 below -40 (e^-40 is below a float's resolution of 1); NaN stays NaN.
+ */
+inline double OneMinusExp(double x)
+{
+  if (x > -0.25)
+    return -x *
+      (1.0 +
+        x *
+          (1.0 / 2 +
+            x *
+              (1.0 / 6 +
+                x *
+                  (1.0 / 24 +
+                    x * (1.0 / 120 + x * (1.0 / 720 + x * (1.0 / 5040 + x * (1.0 / 40320))))))));
+  if (!(x > -40.0))
+    return x != x ? x : 1.0;
+  // k = round(x / ln 2) in [-58, 0] (floor by truncation, without a libm call), 2^k from its
+  // bits; ln 2 in two parts (Cody-Waite) keeps r exact to the last bits.
+  const double t = x * 1.4426950408889634 + 0.5;
+  int k = static_cast<int>(t);
+  k -= k > t ? 1 : 0;
+  const double r = (x - k * 0.693147180369123816490) - k * 1.90821492927058770002e-10;
+  const double p = 1.0 +
+    r *
+      (1.0 +
+        r *
+          (1.0 / 2 +
+            r *
+              (1.0 / 6 +
+                r *
+                  (1.0 / 24 +
+                    r * (1.0 / 120 + r * (1.0 / 720 + r * (1.0 / 5040 + r * (1.0 / 40320))))))));
+  const uint64_t bits = static_cast<uint64_t>(1023 + k) << 52;
+  double scale;
+  std::memcpy(&scale, &bits, sizeof(scale));
+  return 1.0 - p * scale;
 }
 
 /**

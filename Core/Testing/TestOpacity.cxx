@@ -3,6 +3,8 @@
 #include "bvOpacity.h"
 #include "bvTestUtilities.h"
 
+#include <limits>
+
 int main()
 {
   // eq. 8: n layers of alpha_layer composite back to alpha (eq. 6 iterated).
@@ -60,6 +62,23 @@ int main()
   BV_CHECK_NEAR(p.G, G, 1e-6, "G");
   BV_CHECK_NEAR(p.B, B, 1e-6, "B");
   BV_CHECK_NEAR(p.A, A, 1e-6, "A");
+  // The inline 1 - e^x against libm's -expm1(x), relative, from -1e-300 to -700 (both sides
+  // of the Taylor branch, of every reduction step k, and below -40 where it is 1).
+  double worstExp = 0.0;
+  for (double x = -1e-300; x > -700.0; x *= 1.0137)
+  {
+    const double want = -std::expm1(x), got = bv::OneMinusExp(x);
+    worstExp = std::max(worstExp, std::fabs(got - want) / want);
+  }
+  for (int i = 0; i <= 100000; ++i)
+  {
+    const double x = -45.0 * i / 100000.0 - 1e-12;
+    worstExp = std::max(worstExp, std::fabs(bv::OneMinusExp(x) + std::expm1(x)) / -std::expm1(x));
+  }
+  BV_CHECK(worstExp < 1e-9, "1 - e^x off by %g relative", worstExp);
+  BV_CHECK(bv::OneMinusExp(0.0) == 0.0 && std::isnan(bv::OneMinusExp(std::nan(""))) &&
+      bv::OneMinusExp(-std::numeric_limits<double>::infinity()) == 1.0,
+    "1 - e^x at 0, NaN, -inf");
   // Early termination: saturated after enough opaque samples.
   bv::Pixel q;
   int steps = 0;
