@@ -78,9 +78,10 @@ inline void SegmentBezier(
     double c1[2] = { chordM, chordR };
     d1 = LimitTangent(d1, c1, hasRight ? 2 : 1);
   }
+  constexpr double Third = 1.0 / 3.0; // a product, not a division, on this hot path
   out[0] = v[1];
-  out[1] = v[1] + d0 / 3.0;
-  out[2] = v[2] - d1 / 3.0;
+  out[1] = v[1] + d0 * Third;
+  out[2] = v[2] - d1 * Third;
   out[3] = v[2];
 }
 
@@ -144,6 +145,52 @@ inline void CellControlPoints(const double* window, const uint8_t* valid, int nc
         o[(first + t * stride) * nc + ch] = r[t];
     }
   };
+  // Every node valid (a cell away from the grid's boundary and blanking), four channels: each
+  // row's tangents are central (what SegmentBezier computes then, unrolled).
+  if (nc == 4 && std::all_of(valid, valid + 64, [](uint8_t f) { return f != 0; }))
+  {
+    const double h = 0.5 * beta;
+    auto central = [&](const double* in, double* o, int first, int stride)
+    {
+      const double* p0 = in + 4 * first;
+      const double* p1 = p0 + 4 * stride;
+      const double* p2 = p1 + 4 * stride;
+      const double* p3 = p2 + 4 * stride;
+      double* o0 = o + 4 * first;
+      double* o1 = o0 + 4 * stride;
+      double* o2 = o1 + 4 * stride;
+      double* o3 = o2 + 4 * stride;
+      for (int ch = 0; ch < 4; ++ch)
+      {
+        const double v[4] = { p0[ch], p1[ch], p2[ch], p3[ch] };
+        double r[4];
+        if (ch == 3 && limitChannel && limitChannel[3])
+          SegmentBezier(v, true, true, beta, true, r);
+        else
+        {
+          constexpr double Third = 1.0 / 3.0;
+          r[0] = v[1];
+          r[1] = v[1] + h * (v[2] - v[0]) * Third;
+          r[2] = v[2] - h * (v[3] - v[1]) * Third;
+          r[3] = v[2];
+        }
+        o0[ch] = r[0];
+        o1[ch] = r[1];
+        o2[ch] = r[2];
+        o3[ch] = r[3];
+      }
+    };
+    for (int c = 0; c < 4; ++c)
+      for (int b = 0; b < 4; ++b)
+        central(window, p1, 4 * b + 16 * c, 1);
+    for (int c = 0; c < 4; ++c)
+      for (int A = 0; A < 4; ++A)
+        central(p1, p2, A + 16 * c, 4);
+    for (int B = 0; B < 4; ++B)
+      for (int A = 0; A < 4; ++A)
+        central(p2, out, A + 4 * B, 16);
+    return;
+  }
   // Pass 1 along i: rows (b, c) of the window; pass 2 along j; pass 3 along k.
   for (int c = 0; c < 4; ++c)
     for (int b = 0; b < 4; ++b)

@@ -6,7 +6,9 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstring>
 #include <functional>
+#include <random>
 #include <vector>
 
 namespace
@@ -284,8 +286,44 @@ void TestTwoNodes()
 }
 } // namespace
 
+// The interior path (every node valid, four channels, unrolled) gives the general path's
+// control points bit for bit (cells across the boundary share control points with it), with
+// and without the limiter on the fourth channel.
+void TestInteriorPathIsGeneralPath()
+{
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  for (int trial = 0; trial < 200; ++trial)
+  {
+    double window4[64 * 4], window5[64 * 5];
+    for (int n = 0; n < 64; ++n)
+      for (int ch = 0; ch < 5; ++ch)
+      {
+        const double v = u(rng);
+        if (ch < 4)
+          window4[4 * n + ch] = v;
+        window5[5 * n + ch] = ch < 4 ? window4[4 * n + ch] : v;
+      }
+    uint8_t valid[64];
+    std::fill(valid, valid + 64, uint8_t(1));
+    const double beta = trial % 3 == 0 ? 1.0 : 0.2 + 1.7 * (trial % 7) / 6.0;
+    const uint8_t limit4[4] = { 0, 0, 0, uint8_t(trial % 2) };
+    const uint8_t limit5[5] = { 0, 0, 0, uint8_t(trial % 2), 0 };
+    double out4[64 * 4], out5[64 * 5];
+    bv::CellControlPoints(window4, valid, 4, beta, limit4, out4); // the interior path
+    bv::CellControlPoints(window5, valid, 5, beta, limit5, out5); // the general path
+    int differ = 0;
+    for (int n = 0; n < 64; ++n)
+      for (int ch = 0; ch < 4; ++ch)
+        differ += std::memcmp(&out4[4 * n + ch], &out5[5 * n + ch], sizeof(double)) != 0 ? 1 : 0;
+    BV_CHECK(
+      differ == 0, "trial %d: %d of 256 control values differ between the paths", trial, differ);
+  }
+}
+
 int main()
 {
+  TestInteriorPathIsGeneralPath();
   TestAffineInPosition();
   TestQuadraticInterior();
   TestC1AcrossFaces();
