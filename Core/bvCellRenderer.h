@@ -523,15 +523,23 @@ public:
     const float inf = std::numeric_limits<float>::infinity();
     // Only the face hit counts are cleared: the rest of a pixel's state is set at its first
     // face hit, and read only where there is one.
+    // The arrays only grow (resizing them to each cell's box initialised what it added, 2.7%
+    // of a frame).
     const float nan = std::numeric_limits<float>::quiet_NaN();
-    this->Entry.resize(area);
-    this->Exit.resize(area);
-    this->Prev.resize(area);
-    this->Stamp.resize(area);
-    this->FaceHits.resize(4 * area);
-    this->GapStart.resize(area);
-    this->GapEnd.resize(area);
-    this->FaceHitCount.assign(area, 0);
+    auto atLeast = [](auto& v, size_t n)
+    {
+      if (v.size() < n)
+        v.resize(n);
+    };
+    atLeast(this->Entry, area);
+    atLeast(this->Exit, area);
+    atLeast(this->Prev, area);
+    atLeast(this->Stamp, area);
+    atLeast(this->FaceHits, 4 * area);
+    atLeast(this->GapStart, area);
+    atLeast(this->GapEnd, area);
+    atLeast(this->FaceHitCount, area);
+    std::fill(this->FaceHitCount.begin(), this->FaceHitCount.begin() + area, uint8_t(0));
     auto local = [&](int x, int y) { return static_cast<size_t>(y - box.Y0) * bw + (x - box.X0); };
 
     // 6. The six faces give each pixel's entry and exit. A face shared by two cells is
