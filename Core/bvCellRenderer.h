@@ -401,7 +401,6 @@ public:
   bool RenderCell(const double* ctrl, const TransferFunctionTable& tf,
     const RenderSettings& settings, Frame& frame, const PixelRect& rect, RenderStatistics& stats)
   {
-    this->FrameBox = PixelRect{};
     const PixelRect clip = rect.Intersect(frame.Bounds());
     if (clip.Empty() || tf.Empty())
     {
@@ -413,12 +412,12 @@ public:
     glm::dvec3 viewPos[64];
     bool allInFront = true;
     double minDepth = 0.0;
-    if (!Transform(ctrl, frame, frame.Bounds(), cp, viewPos, this->FrameBox, minDepth, allInFront))
+    PixelRect box;
+    if (!Transform(ctrl, frame, clip, cp, viewPos, box, minDepth, allInFront))
     {
       ++stats.Invalid;
       return false;
     }
-    const PixelRect box = this->FrameBox.Intersect(clip);
     if (box.Empty() || this->Covered(frame, box, minDepth))
     {
       ++stats.Culled;
@@ -713,10 +712,6 @@ public:
    * FlushDeferred composites the fragments of each pixel sorted by depth. Cells do not
    * overlap, so along a ray their segments are disjoint intervals and that order is exact.
    */
-  /// The screen bounds within the image of the cell RenderCell last took (empty when it had
-  /// none: culled before its control points were projected, or invalid), whatever its rect.
-  const PixelRect& GetFrameBox() const { return this->FrameBox; }
-
   void BeginDeferred()
   {
     this->Deferred = true;
@@ -1603,7 +1598,6 @@ private:
   }
 
 public:
-  PixelRect FrameBox;
   /// Faces rendered by one cell, kept for its neighbour (not in PerLayer mode).
   SharedFaces Shared;
 

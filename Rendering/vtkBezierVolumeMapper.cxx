@@ -1282,6 +1282,10 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
       std::vector<std::unique_ptr<Band>> bands;
       for (size_t i = 0; i + 1 < cuts.size(); ++i)
         bands.push_back(std::unique_ptr<Band>(new Band{ cuts[i], cuts[i + 1], 0 }));
+      // Per cell: 1 visited by a band, 2 rendered in one (not culled by all its bands), for
+      // the statistics (the bands' own counts depend on where they were cut).
+      std::unique_ptr<std::atomic<uint8_t>[]> seen(
+        new std::atomic<uint8_t>[static_cast<size_t>(ncells)]());
       std::mutex claimLock;
       std::condition_variable spare; // idle threads: a band to take, or nothing left to split
       int idle = 0;
@@ -1395,17 +1399,9 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
                 if (!in.Box[c].Rect().Intersect(band).Empty() &&
                   in.ControlPoints(c, trilinear, beta, limit, ctrl, b->Scratch))
                 {
-                  // A cell is counted (rendered or culled) once: by the band holding the top
-                  // row of its screen bounds, or where it has none, the first band its box
-                  // reaches.
-                  const long long cells = st.Cells, culled = st.Culled;
+                  const long long cells = st.Cells;
                   renderer.RenderCell(ctrl, table, settings, frame, band, st);
-                  const bv::PixelRect& fb = renderer.GetFrameBox();
-                  if (fb.Empty() ? in.Box[c].Y0 < band.Y0 : (fb.Y0 < band.Y0 || fb.Y0 >= band.Y1))
-                  {
-                    st.Cells = cells;
-                    st.Culled = culled;
-                  }
+                  seen[c].fetch_or(st.Cells > cells ? 3 : 1, std::memory_order_relaxed);
                 }
                 if (in.Cycle[o] == bv::EndOfCycle)
                   renderer.FlushDeferred(frame);
@@ -1488,6 +1484,13 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
       bv::RenderStatistics total;
       for (const auto& b : bands)
         total.Add(b->Stats);
+      total.Cells = total.Culled = 0;
+      for (vtkIdType c = 0; c < ncells; ++c)
+      {
+        const uint8_t f = seen[c].load(std::memory_order_relaxed);
+        total.Cells += (f & 2) ? 1 : 0;
+        total.Culled += f == 1 ? 1 : 0;
+      }
       this->NumberOfCellsRendered = total.Cells;
       this->NumberOfCellsCulled = total.Culled;
       this->NumberOfSamples = total.Samples;
