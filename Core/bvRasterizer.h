@@ -125,14 +125,18 @@ inline void RasterizeTriangle(const RasterVertex& a, const RasterVertex& b0, con
                 bias2 = detail::OwnsTies(a, *b) ? 0 : 1;
   const int64_t dx0 = -(c->Y - b->Y) * SubPixelScale, dx1 = -(a.Y - c->Y) * SubPixelScale,
                 dx2 = -(b->Y - a.Y) * SubPixelScale;
+  // ... and by constants from row to row.
+  const int64_t dy0 = (c->X - b->X) * SubPixelScale, dy1 = (a.X - c->X) * SubPixelScale,
+                dy2 = (b->X - a.X) * SubPixelScale;
   const double inv = 1.0 / static_cast<double>(area);
-  for (int64_t y = y0; y <= y1; ++y)
+  const int64_t px0 = x0 * SubPixelScale + SubPixelScale / 2;
+  const int64_t py0 = y0 * SubPixelScale + SubPixelScale / 2;
+  int64_t r0 = detail::Edge(*b, *c, px0, py0);
+  int64_t r1 = detail::Edge(*c, a, px0, py0);
+  int64_t r2 = detail::Edge(a, *b, px0, py0);
+  for (int64_t y = y0; y <= y1; ++y, r0 += dy0, r1 += dy1, r2 += dy2)
   {
-    const int64_t py = y * SubPixelScale + SubPixelScale / 2;
-    const int64_t px0 = x0 * SubPixelScale + SubPixelScale / 2;
-    int64_t e0 = detail::Edge(*b, *c, px0, py);
-    int64_t e1 = detail::Edge(*c, a, px0, py);
-    int64_t e2 = detail::Edge(a, *b, px0, py);
+    int64_t e0 = r0, e1 = r1, e2 = r2;
     for (int64_t x = x0; x <= x1; ++x, e0 += dx0, e1 += dx1, e2 += dx2)
     {
       if (e0 >= bias0 && e1 >= bias1 && e2 >= bias2)
