@@ -146,10 +146,10 @@ inline void CellControlPoints(const double* window, const uint8_t* valid, int nc
     }
   };
   // Every node valid (a cell away from the grid's boundary and blanking), four channels: each
-  // row's tangents are central (what SegmentBezier computes then, unrolled).
+  // row's tangents are central (SegmentBezier with both neighbours, unrolled).
   if (nc == 4 && std::all_of(valid, valid + 64, [](uint8_t f) { return f != 0; }))
   {
-    const double h = 0.5 * beta;
+    const bool limit3 = limitChannel && limitChannel[3];
     auto central = [&](const double* in, double* o, int first, int stride)
     {
       const double* p0 = in + 4 * first;
@@ -164,16 +164,7 @@ inline void CellControlPoints(const double* window, const uint8_t* valid, int nc
       {
         const double v[4] = { p0[ch], p1[ch], p2[ch], p3[ch] };
         double r[4];
-        if (ch == 3 && limitChannel && limitChannel[3])
-          SegmentBezier(v, true, true, beta, true, r);
-        else
-        {
-          constexpr double Third = 1.0 / 3.0;
-          r[0] = v[1];
-          r[1] = v[1] + h * (v[2] - v[0]) * Third;
-          r[2] = v[2] - h * (v[3] - v[1]) * Third;
-          r[3] = v[2];
-        }
+        SegmentBezier(v, true, true, beta, ch == 3 && limit3, r);
         o0[ch] = r[0];
         o1[ch] = r[1];
         o2[ch] = r[2];

@@ -816,19 +816,21 @@ public:
       y0 = std::min(y0, sy);
       y1 = std::max(y1, sy);
     }
-    box = rect;
-    if (allInFront)
-    {
-      const double big = 1e9;
-      box = PixelRect{ static_cast<int>(std::floor(std::max(x0, -big))),
-        static_cast<int>(std::floor(std::max(y0, -big))),
-        static_cast<int>(std::ceil(std::min(x1, big))) + 1,
-        static_cast<int>(std::ceil(std::min(y1, big))) + 1 }
-              .Intersect(rect);
-    }
+    box = allInFront ? PixelBounds(x0, y0, x1, y1, rect) : rect;
   }
 
 private:
+  /// The pixels covering screen extent [x0, x1] x [y0, y1] (clamped to +-1e9), within rect.
+  static PixelRect PixelBounds(double x0, double y0, double x1, double y1, const PixelRect& rect)
+  {
+    const double big = 1e9;
+    return PixelRect{ static_cast<int>(std::floor(std::max(x0, -big))),
+      static_cast<int>(std::floor(std::max(y0, -big))),
+      static_cast<int>(std::ceil(std::min(x1, big))) + 1,
+      static_cast<int>(std::ceil(std::min(y1, big))) + 1 }
+      .Intersect(rect);
+  }
+
   static bool Transform(const double* ctrl, const Frame& frame, const PixelRect& clip, double* cp,
     glm::dvec3* viewPos, PixelRect& box, double& minDepth, bool& allInFront)
   {
@@ -871,12 +873,7 @@ private:
         y0 = std::min(y0, sy);
         y1 = std::max(y1, sy);
       }
-      const double big = 1e9;
-      box = PixelRect{ static_cast<int>(std::floor(std::max(x0, -big))),
-        static_cast<int>(std::floor(std::max(y0, -big))),
-        static_cast<int>(std::ceil(std::min(x1, big))) + 1,
-        static_cast<int>(std::ceil(std::min(y1, big))) + 1 }
-              .Intersect(clip);
+      box = PixelBounds(x0, y0, x1, y1, clip);
     }
     return true;
   }

@@ -162,7 +162,6 @@ private:
     }
     return std::sqrt(s);
   }
-  // Checks the grid as a whole and sets Dimensions; false after an error message.
   /// All channels of node p (as Value(p, ch) for every ch).
   void GatherNode(vtkIdType p, double* node) const
   {
@@ -175,6 +174,7 @@ private:
     this->Coordinates.Get3(p, node);
     node[3] = this->Value(p, 3);
   }
+  // Checks the grid as a whole and sets Dimensions; false after an error message.
   bool CheckGrid(vtkStructuredGrid* grid, vtkObject* reporter);
   // Validity, emitted cells and inverted cells from the node values (both variants).
   void Classify(vtkStructuredGrid* grid);
