@@ -60,6 +60,7 @@
 #include <cstring>
 #include <deque>
 #include <limits>
+#include <type_traits>
 #include <unordered_map>
 #include <vector>
 
@@ -90,6 +91,8 @@ public:
     this->Lo = lo;
     this->Hi = hi;
     this->Scale = (n - 1) / (hi - lo);
+    this->LoF = static_cast<float>(lo);
+    this->ScaleF = static_cast<float>(this->Scale);
     this->Entries = n;
     this->Table.resize(static_cast<size_t>(n) * 5);
     for (int i = 0; i < n; ++i)
@@ -118,6 +121,21 @@ public:
     for (int k = 0; k < 5; ++k)
       out[k] = a[k] + f * (a[k + 5] - a[k]);
   }
+  /// The same in float (the renderer's segments, whose data values are float).
+  void Lookup(float s, float out[5]) const
+  {
+    float x = (s - this->LoF) * this->ScaleF;
+    if (!(x > 0.f))
+      x = 0.f; // also NaN
+    const float last = static_cast<float>(this->Entries - 1);
+    if (x >= last)
+      x = last;
+    const int i = std::min(static_cast<int>(x), this->Entries - 2);
+    const float f = x - static_cast<float>(i);
+    const float* a = &this->Table[static_cast<size_t>(i) * 5];
+    for (int k = 0; k < 5; ++k)
+      out[k] = a[k] + f * (a[k + 5] - a[k]);
+  }
   double GetRangeMin() const { return this->Lo; }
   double GetRangeMax() const { return this->Hi; }
   int GetSize() const { return this->Entries; }
@@ -126,6 +144,7 @@ public:
 private:
   std::vector<float> Table;
   double Lo = 0.0, Hi = 1.0, Scale = 1.0;
+  float LoF = 0.f, ScaleF = 1.f;
   int Entries = 0;
 };
 
@@ -228,10 +247,11 @@ struct Frame
 
 /**
  * The fragments of faces rendered by one cell, kept for the neighbour that shares the face: a
- * face is identified by its canonical control net (clip x, y, w, depth, data), its step counts,
- * the rectangle and the image, which together determine its fragments exactly. Each face is
- * given back once (a face has two cells) and dropped; the oldest are dropped beyond
- * MaxFragments (16 bytes each), so memory stays bounded whatever the order of the cells.
+ * face is identified by its canonical control net (clip x, y, w, depth, data; its corners
+ * exactly, the other 12 points by a 64-bit hash) and what decides its step counts with it, the
+ * rectangle and the image, which together determine its fragments exactly. Each face is given
+ * back once (a face has two cells) and dropped; the oldest are dropped beyond MaxFragments (16
+ * bytes each), so memory stays bounded whatever the order of the cells.
  */
 class SharedFaces
 {
@@ -243,26 +263,44 @@ public:
   };
   struct Key
   {
-    double Net[16][5];
-    int Steps[3];        // the lattice, and where the edges are stitched to it (zipped) the cap
-    double Tolerance[2]; // zipped: the transfer function's range and the step scale
+    double Corners[4][5];
+    uint64_t NetHash = 0; // the other 12 control points
+    int Steps[3];         // the step cap, in front of the near plane (1 or 0), 0
+    double Tolerance[2];  // the flatness range (< 0 without) and the step scale
     int Rect[4];
     int Size[2];
     double Near = 0.0; // the near plane decides which vertices are valid
     uint64_t Hash = 0;
+    /// The canonical net and what, with it, decides the face's step counts and fragments:
+    /// the cell's flatness range (< 0 without), step scale and cap, whether it lies in front
+    /// of the near plane, the rectangle and the frame.
     template <int NF>
-    void Set(const double (*net)[NF], const int fn[2], bool zipped, int maxSteps, double range,
-      double scale, const PixelRect& r, const Frame& frame)
+    void Set(const double (*net)[NF], bool allInFront, int maxSteps, double range, double scale,
+      const PixelRect& r, const Frame& frame)
     {
-      for (int i = 0; i < 16; ++i)
+      int corner = 0;
+      for (int i : { 0, 3, 12, 15 })
+      {
         for (int ch = 0; ch < 5; ++ch)
-          this->Net[i][ch] = net[i][ch];
-      this->Steps[0] = fn[0];
-      this->Steps[1] = fn[1];
-      // The edges' own counts (zipped) follow from the net, these and the frame.
-      this->Steps[2] = zipped ? std::max(maxSteps, 1) : 0;
-      this->Tolerance[0] = zipped ? range : 0.0;
-      this->Tolerance[1] = zipped ? scale : 0.0;
+          this->Corners[corner][ch] = net[i][ch];
+        ++corner;
+      }
+      // The other 12 points by a multiplicative hash of their words: each step is a
+      // bijection of the state, so nets differing in one word always differ in it.
+      uint64_t h = 0x9e3779b97f4a7c15ull;
+      for (int i : { 1, 2, 4, 5, 6, 7, 8, 9, 10, 11, 13, 14 })
+        for (int ch = 0; ch < 5; ++ch)
+        {
+          uint64_t w;
+          std::memcpy(&w, &net[i][ch], sizeof(w));
+          h = (h ^ w) * 0xff51afd7ed558ccdull;
+        }
+      this->NetHash = h ^ (h >> 32);
+      this->Steps[0] = maxSteps;
+      this->Steps[1] = allInFront ? 1 : 0;
+      this->Steps[2] = 0;
+      this->Tolerance[0] = range;
+      this->Tolerance[1] = scale;
       this->Rect[0] = r.X0;
       this->Rect[1] = r.Y0;
       this->Rect[2] = r.X1;
@@ -270,22 +308,14 @@ public:
       this->Size[0] = frame.Width;
       this->Size[1] = frame.Height;
       this->Near = frame.NearDepth;
-      // FNV-1a over the bytes of the corners and the step counts.
-      uint64_t h = 1469598103934665603ull;
-      auto mix = [&h](const void* p, size_t n)
-      {
-        const unsigned char* b = static_cast<const unsigned char*>(p);
-        for (size_t i = 0; i < n; ++i)
-          h = (h ^ b[i]) * 1099511628211ull;
-      };
-      for (int i : { 0, 3, 12, 15 })
-        mix(this->Net[i], 3 * sizeof(double));
-      mix(this->Steps, sizeof(this->Steps));
-      this->Hash = h;
+      uint64_t c;
+      std::memcpy(&c, &this->Corners[0][0], sizeof(c));
+      this->Hash = this->NetHash ^ (c * 0xc4ceb9fe1a85ec53ull);
     }
     bool operator==(const Key& o) const
     {
-      return std::memcmp(this->Net, o.Net, sizeof(this->Net)) == 0 &&
+      return this->NetHash == o.NetHash &&
+        std::memcmp(this->Corners, o.Corners, sizeof(this->Corners)) == 0 &&
         std::memcmp(this->Steps, o.Steps, sizeof(this->Steps)) == 0 &&
         std::memcmp(this->Tolerance, o.Tolerance, sizeof(this->Tolerance)) == 0 &&
         std::memcmp(this->Rect, o.Rect, sizeof(this->Rect)) == 0 &&
@@ -294,32 +324,36 @@ public:
     }
   };
 
-  /// Fragments kept at most over all faces, each face's key counted as the fragments its
-  /// memory would hold (default 256 k, 4 MB in all; the blunt fin at 512² needs 64 k). A face
-  /// of more fragments than that is not kept.
+  /// Fragments kept at most over all faces (default 256 k, 4 MB), in a ring: the oldest are
+  /// overwritten, and their faces computed again by the neighbour. A face of more fragments is
+  /// not kept.
   size_t MaxFragments = size_t(1) << 18;
+  /// Faces kept at most (default 16 k, their keys 4 MB), also in a ring.
+  size_t MaxFaces = size_t(1) << 14;
   /// Faces given back to their second cell.
   long long Hits = 0;
-  /// Faces of fewer quads are not kept (computing them again is cheaper).
+  /// Faces whose control points' screen box is smaller (pixels) are not kept: computing them
+  /// again is cheaper.
+  static constexpr double MinPixels = 64.0;
+  /// ... unless their lattices have this many quads at least (then found after their step
+  /// counts).
   static constexpr int MinQuads = 6;
 
-  /// The fragments kept for key, or null.
-  const std::vector<Fragment>* Find(const Key& key) const
+  /// The face kept for key (its fragments and their count), or -1. Nothing is allocated
+  /// while keeping and finding faces once the rings have grown.
+  long Find(const Key& key) const
   {
-    auto it = this->Faces.find(key.Hash);
-    return it != this->Faces.end() && it->second.K == key ? &it->second.Fragments : nullptr;
+    const long e = this->Lookup(key);
+    return e >= 0 && this->Intact(e) ? e : -1;
   }
-  /// Drops the face of key (its second cell has taken it).
-  void Release(const Key& key)
+  const Fragment* Fragments(long face) const
   {
-    auto it = this->Faces.find(key.Hash);
-    if (it != this->Faces.end())
-    {
-      this->Total -= Cost(it->second.Fragments.size());
-      this->Spare.swap(it->second.Fragments);
-      this->Faces.erase(it);
-    }
+    const Entry& e = this->Entries[static_cast<size_t>(face)];
+    return this->Ring.data() + e.Start % std::max<size_t>(this->Ring.size(), 1);
   }
+  size_t Count(long face) const { return this->Entries[static_cast<size_t>(face)].Count; }
+  /// Drops a face found (its second cell has taken it).
+  void Release(long face) { this->Unindex(face); }
   /// An empty list to fill with a face's fragments, then Keep(key).
   std::vector<Fragment>& Begin()
   {
@@ -328,56 +362,115 @@ public:
   }
   void Keep(const Key& key)
   {
-    if (this->Pending.empty() || Cost(this->Pending.size()) > this->MaxFragments ||
-      this->Faces.count(key.Hash))
+    const size_t n = this->Pending.size();
+    const size_t cap = std::max<size_t>(this->MaxFragments, 1);
+    const size_t faces = std::max<size_t>(this->MaxFaces, 1);
+    if (n > cap)
     {
-      // Nothing to share, too much to keep, or a hash collision (the first stays).
-      if (this->Pending.capacity() > this->MaxFragments)
+      if (this->Pending.capacity() > cap)
         std::vector<Fragment>().swap(this->Pending);
       return;
     }
-    Entry& e = this->Faces[key.Hash];
-    e.K = key;
-    e.Fragments.swap(this->Pending);
-    this->Pending.swap(this->Spare);
-    this->Total += Cost(e.Fragments.size());
-    this->Order.push_back(key.Hash);
-    while (this->Total > this->MaxFragments && !this->Order.empty())
+    if (this->Ring.size() != cap || this->Entries.size() != faces)
     {
-      auto it = this->Faces.find(this->Order.front());
-      this->Order.pop_front();
-      if (it != this->Faces.end())
-      {
-        this->Total -= Cost(it->second.Fragments.size());
-        this->Faces.erase(it);
-      }
+      // (Re)initialise for these limits: the ring of fragments, of faces and the index (at
+      // most half full).
+      this->Ring.assign(cap, Fragment{ 0, 0, 0.f, 0.f });
+      this->Entries.assign(faces, Entry{});
+      size_t slots = 2;
+      while (slots < 2 * faces)
+        slots *= 2;
+      this->Index.assign(slots, -1);
+      this->Head = 0;
+      this->Kept = 0;
     }
-    if (this->Order.size() > 4 * this->Faces.size() + 1024)
+    const long old = this->Lookup(key);
+    if (old >= 0)
     {
-      // Drop the released faces' places in the order.
-      std::deque<uint64_t> live;
-      for (uint64_t h : this->Order)
-        if (this->Faces.count(h))
-          live.push_back(h);
-      this->Order.swap(live);
+      if (this->Intact(old))
+        return;           // kept already
+      this->Unindex(old); // its fragments overwritten
     }
+    // The face's fragments contiguous in the ring: past its end, it starts over.
+    if (this->Head % cap + n > cap)
+      this->Head += cap - this->Head % cap;
+    std::copy(this->Pending.begin(), this->Pending.end(), this->Ring.begin() + this->Head % cap);
+    const long e = static_cast<long>(this->Kept % faces);
+    if (this->Entries[static_cast<size_t>(e)].Indexed)
+      this->Unindex(e); // the oldest face gives its place
+    Entry& entry = this->Entries[static_cast<size_t>(e)];
+    entry.K = key;
+    entry.Start = this->Head;
+    entry.Count = static_cast<uint32_t>(n);
+    this->Head += n;
+    ++this->Kept;
+    const size_t mask = this->Index.size() - 1;
+    size_t slot = key.Hash & mask;
+    while (this->Index[slot] >= 0)
+      slot = (slot + 1) & mask;
+    this->Index[slot] = e;
+    entry.Indexed = true;
   }
 
 private:
   struct Entry
   {
     Key K;
-    std::vector<Fragment> Fragments;
+    uint64_t Start = 0; // the first fragment's position in the ring, counted from the start
+    uint32_t Count = 0;
+    bool Indexed = false;
   };
-  /// A face's memory in fragments: its own and its entry's (key, vector, map node).
-  static size_t Cost(size_t fragments)
+  /// The indexed face of key, intact or not, or -1.
+  long Lookup(const Key& key) const
   {
-    return fragments + (sizeof(Entry) + 64) / sizeof(Fragment);
+    if (this->Index.empty())
+      return -1;
+    const size_t mask = this->Index.size() - 1;
+    for (size_t slot = key.Hash & mask;; slot = (slot + 1) & mask)
+    {
+      const long e = this->Index[slot];
+      if (e < 0)
+        return -1;
+      const Entry& entry = this->Entries[static_cast<size_t>(e)];
+      if (entry.K.Hash == key.Hash && entry.K == key)
+        return e;
+    }
   }
-  std::unordered_map<uint64_t, Entry> Faces;
-  std::deque<uint64_t> Order;
-  std::vector<Fragment> Pending, Spare;
-  size_t Total = 0;
+  /// True while no later face has overwritten face e's fragments.
+  bool Intact(long e) const
+  {
+    return this->Head - this->Entries[static_cast<size_t>(e)].Start <= this->Ring.size();
+  }
+  /// Removes face e from the index (linear probing: the entries after it move back into place).
+  void Unindex(long e)
+  {
+    Entry& entry = this->Entries[static_cast<size_t>(e)];
+    if (!entry.Indexed)
+      return;
+    entry.Indexed = false;
+    const size_t mask = this->Index.size() - 1;
+    size_t slot = entry.K.Hash & mask;
+    while (this->Index[slot] != e)
+      slot = (slot + 1) & mask;
+    for (size_t next = (slot + 1) & mask;; next = (next + 1) & mask)
+    {
+      const long f = this->Index[next];
+      if (f < 0)
+        break;
+      // f may move back to slot when its home is not within (slot, next].
+      const size_t home = this->Entries[static_cast<size_t>(f)].K.Hash & mask;
+      if (((next - home) & mask) >= ((next - slot) & mask))
+      {
+        this->Index[slot] = f;
+        slot = next;
+      }
+    }
+    this->Index[slot] = -1;
+  }
+  std::vector<Fragment> Ring, Pending;
+  std::vector<Entry> Entries;
+  std::vector<long> Index;
+  uint64_t Head = 0, Kept = 0;
 };
 
 /**
@@ -538,7 +631,7 @@ public:
     atLeast(this->GapStart, area);
     atLeast(this->GapEnd, area);
     atLeast(this->FaceHitCount, area);
-    std::fill(this->FaceHitCount.begin(), this->FaceHitCount.begin() + area, uint8_t(0));
+    std::fill(this->FaceHitCount.begin(), this->FaceHitCount.begin() + area, HitCount(0));
     auto local = [&](int x, int y) { return static_cast<size_t>(y - box.Y0) * bw + (x - box.X0); };
 
     // 6. The six faces give each pixel's entry and exit. A face shared by two cells is
@@ -546,14 +639,17 @@ public:
     // next; the second cell takes the first one's fragments (SharedFaces) where the opacity
     // does not need the cells' own parametric w (all modes but PerLayer).
     const bool share = settings.ShareFaces && settings.Opacity != OpacityMode::PerLayer;
-    for (int face = 0; face < 6; ++face)
+    // The parametric w of the face hits serves PerLayer only: without it the rasterizer does
+    // not interpolate it (the fragment is inlined there).
+    auto faceFragment = [&](auto withW)
     {
-      this->RenderFace(frame, oc, face / 2, (face % 2) * 3, scale, maxSteps, allInFront,
-        settings.AdaptiveSteps ? range : -1.0, box, share ? &clip : nullptr,
-        [&](int x, int y, float d, float s, float wp)
+      return [&, withW](int x, int y, float d, float s, float wp)
+      {
+        if constexpr (!decltype(withW)::value)
+          wp = 0.f;
         {
           const size_t l = local(x, y);
-          uint8_t& n = this->FaceHitCount[l];
+          HitCount& n = this->FaceHitCount[l];
           if (n == 0)
           {
             this->Entry[l] = this->Exit[l] = Hit{ d, s, wp };
@@ -566,8 +662,20 @@ public:
             this->Exit[l] = Hit{ d, s, wp };
           if (n < 4)
             this->FaceHits[4 * l + n] = Hit{ d, s, wp };
-          n = static_cast<uint8_t>(std::min(n + 1, 5));
-        });
+          n = static_cast<HitCount>(std::min(n + 1, 5));
+        }
+      };
+    };
+    for (int face = 0; face < 6; ++face)
+    {
+      const PixelRect* shareIn = share ? &clip : nullptr;
+      const double faceRange = settings.AdaptiveSteps ? range : -1.0;
+      if (settings.Opacity == OpacityMode::PerLayer)
+        this->RenderFace(frame, oc, face / 2, (face % 2) * 3, scale, maxSteps, allInFront,
+          faceRange, box, shareIn, faceFragment(std::true_type{}));
+      else
+        this->RenderFace(frame, oc, face / 2, (face % 2) * 3, scale, maxSteps, allInFront,
+          faceRange, box, shareIn, faceFragment(std::false_type{}));
     }
     // A cell that is not convex along a pixel's ray (the paper's torus: a quarter turn per
     // cell) has four face hits there: in, out, in again, out. The gap between the second and
@@ -614,10 +722,12 @@ public:
     // The hits of sheet r at the pixels.
     auto sheetFragment = [&](int r)
     {
-      return [&, r](int x, int y, float d, float s, float wq)
+      // Every vertex of sheet r has the parametric w r / nw: it is not interpolated.
+      const float wq = static_cast<float>(r) / nw;
+      return [&, r, wq](int x, int y, float d, float s, float)
       {
         const size_t l = local(x, y);
-        uint8_t& faces = this->FaceHitCount[l];
+        HitCount& faces = this->FaceHitCount[l];
         if (faces == 0)
           return; // outside the cell's faces (a sliver of the tessellation)
         if (this->Stamp[l] == r)
@@ -1140,6 +1250,48 @@ private:
     for (int b = 0; b < 4; ++b)
       for (int a = 0; a < 4; ++a)
         best[a + 4 * b] = mapped(bestSym, a, b);
+    double cnet[16][NF];
+    for (int i = 0; i < 16; ++i)
+      for (int ch = 0; ch < NF; ++ch)
+        cnet[i][ch] = oc[NC * best[i] + ch];
+    // The neighbour may have kept this face: its key is the canonical net and what decides the
+    // step counts, so they are only computed for a face not found.
+    SharedFaces::Key key;
+    // A face of a few pixels costs less to compute again than to keep: by the screen box of
+    // its control points (the same bits in both cells), in front of the near plane.
+    bool early = shareIn && !allInFront;
+    if (shareIn && allInFront)
+    {
+      double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+      for (int i = 0; i < 16; ++i)
+      {
+        const double* p = oc + NC * best[i];
+        x0 = std::min(x0, p[6]);
+        x1 = std::max(x1, p[6]);
+        y0 = std::min(y0, p[7]);
+        y1 = std::max(y1, p[7]);
+      }
+      early = (x1 - x0) * (y1 - y0) >= SharedFaces::MinPixels;
+    }
+    // The neighbour's fragments, when it kept them: the same pixels, depths and data bit for
+    // bit. They lie within this cell's box too (the face is in both cells' hulls); checked all
+    // the same.
+    auto shared = [&]()
+    {
+      key.Set(cnet, allInFront, maxSteps, range, scale, *shareIn, frame);
+      const long kept = this->Shared.Find(key);
+      if (kept < 0)
+        return false;
+      const SharedFaces::Fragment* f = this->Shared.Fragments(kept);
+      for (size_t i = 0, n = this->Shared.Count(kept); i < n; ++i)
+        if (f[i].X >= box.X0 && f[i].X < box.X1 && f[i].Y >= box.Y0 && f[i].Y < box.Y1)
+          fragment(f[i].X, f[i].Y, f[i].D, f[i].S, 0.f);
+      this->Shared.Release(kept);
+      ++this->Shared.Hits;
+      return true;
+    };
+    if (early && shared())
+      return;
     // Step counts from the face's own control polygons (one step per pixel), or fewer where
     // it is flat (range >= 0, in front of the viewer): then its edges take their own counts
     // (EdgeSteps) and are stitched to the lattice's inner vertices (ZipEdge).
@@ -1202,28 +1354,14 @@ private:
         for (int dir = 0; dir < 2; ++dir)
           fn[dir] = std::max(fn[dir], 2);
     }
-    double cnet[16][NF];
-    for (int i = 0; i < 16; ++i)
-      for (int ch = 0; ch < NF; ++ch)
-        cnet[i][ch] = oc[NC * best[i] + ch];
-    SharedFaces::Key key;
-    // A face of a few quads costs less to compute again than to key, find and keep.
-    if (shareIn && fn[0] * fn[1] < SharedFaces::MinQuads)
-      shareIn = nullptr;
-    if (shareIn)
+    // A face of a smaller box is kept when its lattice has MinQuads quads at least (found
+    // after its step counts, then).
+    if (shareIn && !early)
     {
-      key.Set(cnet, fn, zipped, maxSteps, range, scale, *shareIn, frame);
-      if (const std::vector<SharedFaces::Fragment>* kept = this->Shared.Find(key))
-      {
-        // The neighbour's fragments: the same pixels, depths and data bit for bit. They lie
-        // within this cell's box too (the face is in both cells' hulls); checked all the same.
-        for (const SharedFaces::Fragment& f : *kept)
-          if (f.X >= box.X0 && f.X < box.X1 && f.Y >= box.Y0 && f.Y < box.Y1)
-            fragment(f.X, f.Y, f.D, f.S, 0.f);
-        this->Shared.Release(key);
-        ++this->Shared.Hits;
+      if (fn[0] * fn[1] < SharedFaces::MinQuads)
+        shareIn = nullptr;
+      else if (shared())
         return;
-      }
     }
     std::vector<SharedFaces::Fragment>* keep = shareIn ? &this->Shared.Begin() : nullptr;
     auto raster = [&](int x, int y, float d, float s, float wp)
@@ -1532,7 +1670,7 @@ private:
       t = (opaque - a.D) / (b.D - a.D);
       d1 = opaque;
     }
-    const double s = a.S + 0.5 * t * (b.S - a.S);
+    const float s = a.S + 0.5f * t * (b.S - a.S);
     float c[5];
     tf.Lookup(s, c);
     double alpha;
@@ -1605,8 +1743,9 @@ private:
   std::vector<RasterVertex> Mesh;
   std::vector<Hit> Entry, Exit, Prev;
   std::vector<Hit> FaceHits, GapStart, GapEnd;
-  std::vector<uint8_t> FaceHitCount;
-  static constexpr uint8_t OpenExit = 6; ///< one face hit, the exit taken from the sheets
+  using HitCount = uint8_t; ///< face hits per pixel of the cell's box
+  std::vector<HitCount> FaceHitCount;
+  static constexpr HitCount OpenExit = 6; ///< one face hit, the exit taken from the sheets
   std::vector<int> Stamp;
 };
 

@@ -129,6 +129,11 @@ inline void RasterizeTriangle(const RasterVertex& a, const RasterVertex& b0, con
   const int64_t dy0 = (c->X - b->X) * SubPixelScale, dy1 = (a.X - c->X) * SubPixelScale,
                 dy2 = (b->X - a.X) * SubPixelScale;
   const double inv = 1.0 / static_cast<double>(area);
+  // The attributes at barycentrics (l0, l1, l2) as a + l1 (b - a) + l2 (c - a): l0 = 1 - l1 -
+  // l2, as e0 + e1 + e2 = area.
+  const double d0 = a.Depth, v0 = a.Value, w0 = a.W;
+  const double dd1 = b->Depth - d0, dd2 = c->Depth - d0, dv1 = b->Value - v0, dv2 = c->Value - v0,
+               dw1 = b->W - w0, dw2 = c->W - w0;
   const int64_t px0 = x0 * SubPixelScale + SubPixelScale / 2;
   const int64_t py0 = y0 * SubPixelScale + SubPixelScale / 2;
   int64_t r0 = detail::Edge(*b, *c, px0, py0);
@@ -137,15 +142,23 @@ inline void RasterizeTriangle(const RasterVertex& a, const RasterVertex& b0, con
   for (int64_t y = y0; y <= y1; ++y, r0 += dy0, r1 += dy1, r2 += dy2)
   {
     int64_t e0 = r0, e1 = r1, e2 = r2;
+    // The centres a row owns are contiguous (the triangle is convex): past them, the row ends.
+    bool inside = false;
     for (int64_t x = x0; x <= x1; ++x, e0 += dx0, e1 += dx1, e2 += dx2)
     {
-      if (e0 >= bias0 && e1 >= bias1 && e2 >= bias2)
+      if (!(e0 >= bias0 && e1 >= bias1 && e2 >= bias2))
       {
-        const double l0 = e0 * inv, l1 = e1 * inv, l2 = e2 * inv;
+        if (inside)
+          break;
+      }
+      else
+      {
+        inside = true;
+        const double l1 = e1 * inv, l2 = e2 * inv;
         fragment(static_cast<int>(x), static_cast<int>(y),
-          static_cast<float>(l0 * a.Depth + l1 * b->Depth + l2 * c->Depth),
-          static_cast<float>(l0 * a.Value + l1 * b->Value + l2 * c->Value),
-          static_cast<float>(l0 * a.W + l1 * b->W + l2 * c->W));
+          static_cast<float>(d0 + l1 * dd1 + l2 * dd2),
+          static_cast<float>(v0 + l1 * dv1 + l2 * dv2),
+          static_cast<float>(w0 + l1 * dw1 + l2 * dw2));
       }
     }
   }

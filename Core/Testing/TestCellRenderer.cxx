@@ -292,7 +292,7 @@ void TestSharedFaces()
     settings.ShareFaces = mode != 0;
     bv::CellRenderer renderer;
     if (mode >= 2)
-      renderer.Shared.MaxFragments = mode == 2 ? 3000 : 40; // 40: less than a key costs
+      renderer.Shared.MaxFragments = mode == 2 ? 3000 : 40; // 40: only a few faces fit
     bv::RenderStatistics stats;
     RenderSlabCells(renderer, node, tf, settings, frames[mode], stats);
     hits[mode] = renderer.Shared.Hits;
@@ -309,9 +309,10 @@ void TestSharedFaces()
     BV_CHECK(differ == 0, "shared faces (store %d): %d pixels differ", mode, differ);
   }
   // The slab's 4 x 4 x 4 cells share 144 faces; rendered layer by layer, each is given back
-  // unless it covers no pixel centre (walls seen edge-on from above).
+  // unless its control points' screen box is below SharedFaces::MinPixels (walls seen edge-on
+  // from above); smaller stores keep fewer.
   BV_CHECK(hits[0] == 0 && hits[1] > 100 && hits[1] <= 144 && hits[2] > 0 && hits[2] < hits[1] &&
-      hits[3] == 0,
+      hits[3] < hits[2],
     "faces shared: %lld / %lld / %lld / %lld", hits[0], hits[1], hits[2], hits[3]);
   std::printf(
     "shared faces: %lld of 144 (%lld with a store of 3000 fragments)\n", hits[1], hits[2]);
@@ -449,9 +450,78 @@ void TestBoxBounds()
   BV_CHECK(checked > 100 && full > 0, "%d boxes checked, %d of the whole image", checked, full);
 }
 
+// The store of shared faces on its own: faces found while kept and intact, with their own
+// fragments; not found once released, after their place in the ring of faces was taken, or
+// after their fragments were overwritten; hash collisions (the index probes linearly and
+// closes the gaps of released faces) change nothing.
+void TestSharedFacesStore()
+{
+  bv::Frame frame;
+  frame.Setup(8, 8, glm::dmat4(1.0), glm::dmat4(1.0));
+  auto key = [&frame](int face)
+  {
+    double net[16][5];
+    for (int i = 0; i < 16; ++i)
+      for (int ch = 0; ch < 5; ++ch)
+        net[i][ch] = face + 0.01 * i + 0.1 * ch;
+    bv::SharedFaces::Key k;
+    k.Set(net, true, 256, 1.0, 1.0, frame.Bounds(), frame);
+    k.Hash = static_cast<uint64_t>(face % 5); // clusters of colliding hashes
+    return k;
+  };
+  auto keep = [&](bv::SharedFaces& store, int face, int fragments)
+  {
+    std::vector<bv::SharedFaces::Fragment>& f = store.Begin();
+    for (int i = 0; i < fragments; ++i)
+      f.push_back(bv::SharedFaces::Fragment{ face, i, 0.f, 0.f });
+    store.Keep(key(face));
+  };
+  auto intact = [&](const bv::SharedFaces& store, int face, int fragments)
+  {
+    const long e = store.Find(key(face));
+    if (e < 0 || store.Count(e) != static_cast<size_t>(fragments))
+      return false;
+    const bv::SharedFaces::Fragment* f = store.Fragments(e);
+    for (int i = 0; i < fragments; ++i)
+      if (f[i].X != face || f[i].Y != i)
+        return false;
+    return true;
+  };
+  bv::SharedFaces store;
+  store.MaxFaces = 64;
+  store.MaxFragments = 1000;
+  for (int face = 0; face < 40; ++face)
+    keep(store, face, face % 4);
+  for (int face = 0; face < 40; face += 2)
+    store.Release(store.Find(key(face)));
+  int wrong = 0;
+  for (int face = 0; face < 40; ++face)
+    wrong += (face % 2 == 1) != intact(store, face, face % 4);
+  BV_CHECK(wrong == 0, "store: %d of 40 faces wrong after releasing every other", wrong);
+  // 64 faces more: the 20 left give their places in the ring of 64 faces.
+  for (int face = 100; face < 164; ++face)
+    keep(store, face, 1);
+  wrong = 0;
+  for (int face = 1; face < 40; face += 2)
+    wrong += store.Find(key(face)) >= 0;
+  for (int face = 100; face < 164; ++face)
+    wrong += !intact(store, face, 1);
+  BV_CHECK(wrong == 0, "store: %d faces wrong after the ring of faces wrapped", wrong);
+  // A face of 990 fragments overwrites the older ones' fragments.
+  keep(store, 200, 990);
+  wrong = !intact(store, 200, 990);
+  for (int face = 100; face < 150; ++face)
+    wrong += store.Find(key(face)) >= 0;
+  BV_CHECK(wrong == 0, "store: %d faces wrong after the fragments wrapped", wrong);
+  // Too many fragments for the store: not kept.
+  keep(store, 300, 1001);
+  BV_CHECK(store.Find(key(300)) < 0, "store: a face larger than the store was kept");
+}
+
 int main()
 {
   TestBoxBounds();
+  TestSharedFacesStore();
   TestSharedFaces();
   TestDeferred();
   TestEarlyTermination();
