@@ -324,9 +324,9 @@ public:
     }
   };
 
-  /// Fragments kept at most over all faces (default 256 k, 4 MB), in a ring: the oldest are
-  /// overwritten, and their faces computed again by the neighbour. A face of more fragments is
-  /// not kept.
+  /// Fragments kept at most over all faces (default 256 k, 4 MB), in a ring grown as it
+  /// fills: the oldest are overwritten, and their faces computed again by the neighbour. A face
+  /// of more fragments is not kept.
   size_t MaxFragments = size_t(1) << 18;
   /// Faces kept at most (default 16 k, their keys 4 MB), also in a ring.
   size_t MaxFaces = size_t(1) << 14;
@@ -348,8 +348,15 @@ public:
   }
   const Fragment* Fragments(long face) const
   {
-    const Entry& e = this->Entries[static_cast<size_t>(face)];
-    return this->Ring.data() + e.Start % std::max<size_t>(this->Ring.size(), 1);
+    return this->Ring.data() + this->Entries[static_cast<size_t>(face)].Start % this->Cap;
+  }
+  /// Forgets every face, keeping the memory (for the next band on the same thread).
+  void Reset()
+  {
+    std::fill(this->Index.begin(), this->Index.end(), -1);
+    this->Entries.clear();
+    this->Head = 0;
+    this->Kept = 0;
   }
   size_t Count(long face) const { return this->Entries[static_cast<size_t>(face)].Count; }
   /// Drops a face found (its second cell has taken it).
@@ -371,18 +378,17 @@ public:
         std::vector<Fragment>().swap(this->Pending);
       return;
     }
-    if (this->Ring.size() != cap || this->Entries.size() != faces)
+    if (this->Cap != cap || this->Faces != faces)
     {
-      // (Re)initialise for these limits: the ring of fragments, of faces and the index (at
-      // most half full).
-      this->Ring.assign(cap, Fragment{ 0, 0, 0.f, 0.f });
-      this->Entries.assign(faces, Entry{});
+      // (Re)start for these limits. The rings grow as they fill, up to the limits; the index
+      // is at most half full.
+      this->Reset();
+      this->Cap = cap;
+      this->Faces = faces;
       size_t slots = 2;
       while (slots < 2 * faces)
         slots *= 2;
       this->Index.assign(slots, -1);
-      this->Head = 0;
-      this->Kept = 0;
     }
     const long old = this->Lookup(key);
     if (old >= 0)
@@ -394,9 +400,14 @@ public:
     // The face's fragments contiguous in the ring: past its end, it starts over.
     if (this->Head % cap + n > cap)
       this->Head += cap - this->Head % cap;
-    std::copy(this->Pending.begin(), this->Pending.end(), this->Ring.begin() + this->Head % cap);
+    const size_t at = this->Head % cap;
+    if (this->Ring.size() < at + n)
+      this->Ring.resize(std::min(cap, std::max(at + n, 2 * this->Ring.size())));
+    std::copy(this->Pending.begin(), this->Pending.end(), this->Ring.begin() + at);
     const long e = static_cast<long>(this->Kept % faces);
-    if (this->Entries[static_cast<size_t>(e)].Indexed)
+    if (static_cast<size_t>(e) == this->Entries.size())
+      this->Entries.emplace_back();
+    else if (this->Entries[static_cast<size_t>(e)].Indexed)
       this->Unindex(e); // the oldest face gives its place
     Entry& entry = this->Entries[static_cast<size_t>(e)];
     entry.K = key;
@@ -439,7 +450,7 @@ private:
   /// True while no later face has overwritten face e's fragments.
   bool Intact(long e) const
   {
-    return this->Head - this->Entries[static_cast<size_t>(e)].Start <= this->Ring.size();
+    return this->Head - this->Entries[static_cast<size_t>(e)].Start <= this->Cap;
   }
   /// Removes face e from the index (linear probing: the entries after it move back into place).
   void Unindex(long e)
@@ -471,6 +482,7 @@ private:
   std::vector<Entry> Entries;
   std::vector<long> Index;
   uint64_t Head = 0, Kept = 0;
+  size_t Cap = 0, Faces = 0; // the limits the rings and index were set up for
 };
 
 /**

@@ -1379,9 +1379,14 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
         try
         {
           double ctrl[256];
+          // The faces kept for neighbours: one store per thread, taken by its bands in turn
+          // (its memory allocated once a frame, not per band).
+          bv::SharedFaces faces;
           for (Band* b = take(); b; b = take())
           {
             bv::CellRenderer& renderer = b->Renderer;
+            faces.Reset();
+            std::swap(renderer.Shared, faces);
             // Counted on this thread's stack: adjacent bands' counters share cache lines.
             bv::RenderStatistics st = b->Stats;
             for (;;)
@@ -1408,6 +1413,7 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
               }
               advance((last - first) * static_cast<size_t>(band.Y1 - band.Y0));
             }
+            std::swap(renderer.Shared, faces);
             b->Stats = st;
           }
         }
