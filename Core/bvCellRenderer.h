@@ -95,6 +95,7 @@ public:
     this->ScaleF = static_cast<float>(this->Scale);
     this->Entries = n;
     this->Table.resize(static_cast<size_t>(n) * 5);
+    this->Visible.assign(static_cast<size_t>(n) + 1, 0);
     for (int i = 0; i < n; ++i)
     {
       float c[4];
@@ -104,7 +105,31 @@ public:
         t[k] = std::isfinite(c[k]) ? std::min(std::max(c[k], 0.f), 1.f) : 0.f;
       // ln(1 - a), bounded so that a fully opaque entry stays finite.
       t[4] = static_cast<float>(std::log1p(-std::min(static_cast<double>(t[3]), 1.0 - 1e-7)));
+      this->Visible[i + 1] = this->Visible[i] + (t[3] > 0.f ? 1 : 0);
     }
+  }
+  /**
+   * True when every lookup (double or float) of a value in [lo, hi] gives opacity 0 and
+   * ln(1 - a) = 0: a segment with such data composites nothing in any opacity mode, so a cell
+   * whose data lie there (a Bezier solid's data lie within its control values) can be skipped
+   * exactly. The interval is widened by the float lookup's rounding (of the value and of the
+   * table's origin) and by one entry each side; false on NaN.
+   */
+  bool Transparent(double lo, double hi) const
+  {
+    if (this->Entries < 2 || !(lo <= hi))
+      return false;
+    auto size = [](double x) { return std::isfinite(x) ? std::fabs(x) : 0.0; };
+    const double round = 4.0 * std::numeric_limits<float>::epsilon() *
+      std::max({ size(lo), size(hi), std::fabs(this->Lo), std::fabs(this->Hi) });
+    const double last = this->Entries - 1;
+    const double x0 = std::min(std::max((lo - round - this->Lo) * this->Scale, 0.0), last);
+    const double x1 = std::min(std::max((hi + round - this->Lo) * this->Scale, 0.0), last);
+    if (!(x0 <= x1))
+      return false;
+    const int i0 = std::max(static_cast<int>(x0) - 1, 0);
+    const int i1 = std::min(static_cast<int>(x1) + 2, this->Entries - 1);
+    return this->Visible[i1 + 1] == this->Visible[i0];
   }
   /// out = r, g, b, a, ln(1 - a) at s.
   void Lookup(double s, float out[5]) const
@@ -143,6 +168,7 @@ public:
 
 private:
   std::vector<float> Table;
+  std::vector<int> Visible; // entries [0, i) of opacity > 0, for Transparent
   double Lo = 0.0, Hi = 1.0, Scale = 1.0;
   float LoF = 0.f, ScaleF = 1.f;
   int Entries = 0;

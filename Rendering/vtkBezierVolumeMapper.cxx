@@ -331,37 +331,49 @@ public:
 
   /// Per cell of this frame (on vtkSMPTools threads): Active (control points finite, not
   /// skipped), its screen box and its depth key (smallest view depth of the corners of the
-  /// world box of its control points), from the world boxes kept in Hulls.
-  void CellBoxes(bool trilinear, double beta, bool limit)
+  /// world box of its control points), from the world boxes kept in Hulls. With a table, a
+  /// cell whose control values all lie where its opacity is 0 keeps an empty box (it takes
+  /// part in the visibility order, but is not rendered). Returns the number of those cells.
+  vtkIdType CellBoxes(
+    bool trilinear, double beta, bool limit, const bv::TransferFunctionTable* transparent)
   {
     const vtkIdType ncells = this->NumberOfCells();
     this->CellHulls(trilinear, beta, limit);
     this->Key.assign(static_cast<size_t>(ncells), 0.f);
     this->Box.assign(static_cast<size_t>(ncells), CompactRect{});
     this->Active.assign(static_cast<size_t>(ncells), 0);
+    std::atomic<vtkIdType> skipped{ 0 };
     vtkSMPTools::For(0, ncells,
       [&](vtkIdType begin, vtkIdType end)
       {
+        vtkIdType n = 0;
         for (vtkIdType c = begin; c < end; ++c)
         {
-          const float* h = &this->Hulls[6 * static_cast<size_t>(c)];
+          const float* h = &this->Hulls[HullSize * static_cast<size_t>(c)];
           if (std::isnan(h[0]))
             continue;
           const double lo[3] = { h[0], h[1], h[2] }, hi[3] = { h[3], h[4], h[5] };
           double minDepth = 0.0;
           bv::PixelRect box;
           bv::CellRenderer::BoxBounds(lo, hi, this->Frame, this->Frame.Bounds(), box, minDepth);
-          this->Box[c] = CompactRect(box);
           this->Active[c] = 1;
           this->Key[c] = static_cast<float>(minDepth);
+          if (transparent && transparent->Transparent(h[6], h[7]))
+            ++n;
+          else
+            this->Box[c] = CompactRect(box);
         }
+        skipped += n;
       });
+    return skipped.load();
   }
 
-  /// The world box of every cell's control points (x0, y0, z0, x1, y1, z1, rounded outwards to
-  /// float; NaN where the cell is skipped or a control point is not finite), computed when the
-  /// input or the control points' parameters changed: the frames then need no control points
-  /// for their boxes (24 bytes per cell).
+  /// The world box and data range of every cell's control points (x0, y0, z0, x1, y1, z1, s0,
+  /// s1, rounded outwards to float; NaN where the cell is skipped or a control point is not
+  /// finite), computed when the input or the control points' parameters changed: the frames
+  /// then need no control points for their boxes, nor for the cells the transfer function
+  /// makes transparent (32 bytes per cell).
+  static constexpr size_t HullSize = 8;
   std::vector<float> Hulls;
   bool HullsValid = false;
   bool HullsTrilinear = false, HullsLimit = false;
@@ -372,7 +384,8 @@ public:
       this->HullsLimit == limit)
       return;
     const vtkIdType ncells = this->NumberOfCells();
-    this->Hulls.assign(6 * static_cast<size_t>(ncells), std::numeric_limits<float>::quiet_NaN());
+    this->Hulls.assign(
+      HullSize * static_cast<size_t>(ncells), std::numeric_limits<float>::quiet_NaN());
     this->Hulls.shrink_to_fit();
     vtkSMPThreadLocal<std::vector<double>> scratch;
     vtkSMPTools::For(0, ncells,
@@ -384,15 +397,15 @@ public:
         {
           if (!this->ControlPoints(c, trilinear, beta, limit, ctrl, s))
             continue;
-          double lo[3] = { VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX };
-          double hi[3] = { -VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX };
+          double lo[4] = { VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX };
+          double hi[4] = { -VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX };
           bool finite = true;
           for (int i = 0; i < 64 && finite; ++i)
           {
             const double* p = ctrl + 4 * i;
             finite = std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]) &&
               std::isfinite(p[3]);
-            for (int a = 0; a < 3; ++a)
+            for (int a = 0; a < 4; ++a)
             {
               lo[a] = std::min(lo[a], p[a]);
               hi[a] = std::max(hi[a], p[a]);
@@ -400,17 +413,19 @@ public:
           }
           if (!finite)
             continue;
-          float* h = &this->Hulls[6 * static_cast<size_t>(c)];
-          for (int a = 0; a < 3; ++a)
+          float* h = &this->Hulls[HullSize * static_cast<size_t>(c)];
+          const int slot[4][2] = { { 0, 3 }, { 1, 4 }, { 2, 5 }, { 6, 7 } };
+          for (int a = 0; a < 4; ++a)
           {
-            // Rounded outwards: the float box still holds every control point.
+            // Rounded outwards: the float box still holds every control point (a data value
+            // beyond float's range rounds to infinity, which the table clamps).
             float l = static_cast<float>(lo[a]), u = static_cast<float>(hi[a]);
             if (static_cast<double>(l) > lo[a])
               l = std::nextafter(l, -std::numeric_limits<float>::infinity());
             if (static_cast<double>(u) < hi[a])
               u = std::nextafter(u, std::numeric_limits<float>::infinity());
-            h[a] = l;
-            h[3 + a] = u;
+            h[slot[a][0]] = l;
+            h[slot[a][1]] = u;
           }
         }
       });
@@ -1092,6 +1107,7 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
   bv::Frame& frame = in.Frame;
   const double t0 = vtkTimerLog::GetUniversalTime();
   this->NumberOfCellsRendered = this->NumberOfCellsCulled = this->NumberOfCellsSkipped = 0;
+  this->NumberOfCellsTransparent = 0;
   this->NumberOfSamples = this->NumberOfSegmentsComposited = this->NumberOfRedundantSamples = 0;
   this->NumberOfCellsInCycles = 0;
   this->SetupTime = this->SortTime = this->CompositeTime = 0.0;
@@ -1194,8 +1210,9 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
   vtkBezierVolumeThreads::Run(this->NumberOfThreads,
     [&]()
     {
-      // Per cell: active, depth key, screen box.
-      in.CellBoxes(trilinear, beta, limit);
+      // Per cell: active, depth key, screen box (empty where the cell is transparent).
+      this->NumberOfCellsTransparent =
+        in.CellBoxes(trilinear, beta, limit, this->SkipTransparentCells ? &table : nullptr);
       vtkIdType inactive = 0;
       for (uint8_t a : in.Active)
         inactive += a ? 0 : 1;
@@ -1554,7 +1571,7 @@ bool vtkBezierVolumeMapper::vtkInternals::RenderReference(vtkBezierVolumeMapper*
     [&]()
     {
       // Screen boxes, and for each row tile the cells that reach it.
-      in.CellBoxes(trilinear, beta, limit);
+      in.CellBoxes(trilinear, beta, limit, nullptr);
       std::vector<std::vector<int64_t>> perTile(static_cast<size_t>(tiles));
       vtkIdType inactive = 0, reached = 0;
       for (vtkIdType c = 0; c < ncells; ++c)
@@ -1874,6 +1891,7 @@ void vtkBezierVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "UseMonotoneLimiter: " << this->UseMonotoneLimiter << "\n";
   os << indent << "StepScale: " << this->StepScale << "\n";
   os << indent << "MaximumStepsPerAxis: " << this->MaximumStepsPerAxis << "\n";
+  os << indent << "SkipTransparentCells: " << this->SkipTransparentCells << "\n";
   os << indent << "OpacityMode: "
      << (this->OpacityMode == PHYSICAL ? "Physical"
                                        : (this->OpacityMode == PER_LAYER ? "PerLayer" : "None"))
@@ -1897,6 +1915,7 @@ void vtkBezierVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "  CellsRendered: " << this->NumberOfCellsRendered << "\n";
   os << indent << "  CellsCulled: " << this->NumberOfCellsCulled << "\n";
   os << indent << "  CellsSkipped: " << this->NumberOfCellsSkipped << "\n";
+  os << indent << "  CellsTransparent: " << this->NumberOfCellsTransparent << "\n";
   os << indent << "  Samples: " << this->NumberOfSamples << "\n";
   os << indent << "  SegmentsComposited: " << this->NumberOfSegmentsComposited << "\n";
   os << indent << "  RedundantSamples: " << this->NumberOfRedundantSamples << "\n";

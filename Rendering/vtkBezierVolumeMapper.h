@@ -167,6 +167,18 @@ public:
 
   ///@{
   /**
+   * Skip the cells whose control values all lie where the transfer function's opacity is 0
+   * (a Bezier solid's data lie within its control values, so they would composite nothing):
+   * the image is the same bit for bit, the work is only that of the visible cells. Default
+   * on; off for comparisons. The reference integrator (RenderMethod REFERENCE) never skips.
+   */
+  vtkSetMacro(SkipTransparentCells, vtkTypeBool);
+  vtkGetMacro(SkipTransparentCells, vtkTypeBool);
+  vtkBooleanMacro(SkipTransparentCells, vtkTypeBool);
+  ///@}
+
+  ///@{
+  /**
    * Opacity correction: PHYSICAL (default), PER_LAYER (the paper's eq. 8) or NONE.
    */
   vtkSetClampMacro(OpacityMode, int, PHYSICAL, NONE);
@@ -264,7 +276,8 @@ public:
   ///@{
   /**
    * Render statistics of the last render: cells rendered, cells culled (off screen, hidden or
-   * behind saturated pixels), cells skipped (invalid, blanked, NaN, unsupported type),
+   * behind saturated pixels), cells skipped (invalid, blanked, NaN, unsupported type), cells
+   * transparent (skipped by SkipTransparentCells: of zero opacity over their data range),
    * forward-difference samples evaluated, segments composited, redundant sheet hits skipped,
    * cells in visibility cycles, boundary faces joined to another cell's because their corners
    * coincide (between blocks of a composite input or across a seam of one grid; counted when
@@ -274,6 +287,7 @@ public:
   vtkGetMacro(NumberOfCellsRendered, vtkIdType);
   vtkGetMacro(NumberOfCellsCulled, vtkIdType);
   vtkGetMacro(NumberOfCellsSkipped, vtkIdType);
+  vtkGetMacro(NumberOfCellsTransparent, vtkIdType);
   vtkGetMacro(NumberOfSamples, vtkIdType);
   vtkGetMacro(NumberOfSegmentsComposited, vtkIdType);
   vtkGetMacro(NumberOfRedundantSamples, vtkIdType);
@@ -302,9 +316,10 @@ public:
   /**
    * Bytes the mapper keeps beyond its input after a render: the input cache (for structured
    * input one validity byte per node and one per cell; for unstructured input the renderable
-   * cells, their degrees, face neighbours and a scalar per point), the world box of each cell's
-   * control points (kept across frames) and the per-frame cell state (depth key, screen box,
-   * activity, face masks, order). The final image buffers are not counted.
+   * cells, their degrees, face neighbours and a scalar per point), the world box and data
+   * range of each cell's control points (kept across frames) and the per-frame cell state
+   * (depth key, screen box, activity, face masks, order). The final image buffers are not
+   * counted.
    */
   vtkIdType GetStateMemorySize();
 
@@ -338,6 +353,7 @@ protected:
   vtkTypeBool UseMonotoneLimiter = false;
   double StepScale = 1.0;
   int MaximumStepsPerAxis = 256;
+  vtkTypeBool SkipTransparentCells = true;
   int OpacityMode = PHYSICAL;
   vtkTypeBool UseThicknessCorrection = false;
   double Gamma = 1.0;
@@ -355,6 +371,7 @@ protected:
   vtkIdType NumberOfCellsRendered = 0;
   vtkIdType NumberOfCellsCulled = 0;
   vtkIdType NumberOfCellsSkipped = 0;
+  vtkIdType NumberOfCellsTransparent = 0;
   vtkIdType NumberOfSamples = 0;
   vtkIdType NumberOfSegmentsComposited = 0;
   vtkIdType NumberOfRedundantSamples = 0;

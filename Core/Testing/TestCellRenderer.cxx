@@ -15,7 +15,10 @@
 //   the image the same bit for bit, also when the store of kept faces overflows;
 // - the screen box of a cell's world box holds that of its control points, no nearer;
 // - deferred mode (visibility cycles) gives the direct image bit for bit on cells already in
-//   order, also when its fragment store overflows and composites in batches.
+//   order, also when its fragment store overflows and composites in batches;
+// - a data interval the transfer function calls transparent looks up opacity 0 and
+//   ln(1 - a) = 0 everywhere in it (double and float lookups), and only such intervals are
+//   (near the data range's ends, at large offsets, and with NaN or infinite bounds).
 #include "bvCatmullRom.h"
 #include "bvCellRenderer.h"
 #include "bvRasterizer.h"
@@ -24,6 +27,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include <limits>
 #include <vector>
 
 namespace
@@ -518,8 +522,64 @@ void TestSharedFacesStore()
   BV_CHECK(store.Find(key(300)) < 0, "store: a face larger than the store was kept");
 }
 
+// TransferFunctionTable::Transparent: where true, every lookup in the interval composites
+// nothing; it is true wherever the interval keeps one entry clear of the visible ones.
+void TestTransparent()
+{
+  for (const double offset : { 0.0, -3.0, 1e5 })
+  {
+    // Opacity 0 on [offset, offset + 0.4], then a ramp; 0 again above offset + 0.9.
+    const double lo = offset, hi = offset + 1.0;
+    bv::TransferFunctionTable tf;
+    tf.Build(101, lo, hi,
+      [&](double s, float c[4])
+      {
+        const double u = s - offset;
+        c[0] = c[1] = c[2] = 1.f;
+        c[3] = u <= 0.4 + 1e-9 || u >= 0.9 - 1e-9 ? 0.f : float(u - 0.4);
+      });
+    int transparent = 0, wrong = 0;
+    for (int i = 0; i < 2000; ++i)
+    {
+      // Intervals over and beyond the range, some of them points.
+      const double a = lo - 0.2 + 1.4 * ((i * 7919) % 2000) / 2000.0;
+      const double b = i % 5 == 0 ? a : a + 0.3 * ((i * 104729) % 1000) / 1000.0;
+      if (!tf.Transparent(a, b))
+        continue;
+      ++transparent;
+      for (int k = 0; k <= 64; ++k)
+      {
+        const double s = a + (b - a) * k / 64.0;
+        float d[5], f[5];
+        tf.Lookup(s, d);
+        tf.Lookup(static_cast<float>(s), f);
+        wrong += d[3] != 0.f || d[4] != 0.f || f[3] != 0.f || f[4] != 0.f;
+      }
+    }
+    BV_CHECK(wrong == 0, "transparent (offset %g): %d lookups not transparent", offset, wrong);
+    BV_CHECK(transparent > 200, "transparent (offset %g): only %d intervals", offset, transparent);
+    if (offset > 1.0)
+      continue; // float's rounding there is most of an entry: the margin grows with it
+    // One entry (0.01) clear of the visible entries, and beyond the range (clamped to the ends).
+    BV_CHECK(tf.Transparent(lo + 0.05, lo + 0.37) && tf.Transparent(lo - 5.0, lo + 0.2) &&
+        tf.Transparent(lo + 0.93, hi + 7.0) && tf.Transparent(lo + 0.2, lo + 0.2),
+      "transparent (offset %g): a clear interval is not", offset);
+    BV_CHECK(!tf.Transparent(lo + 0.3, lo + 0.5) && !tf.Transparent(lo - 1.0, hi + 1.0) &&
+        !tf.Transparent(lo + 0.6, lo + 0.6) && !tf.Transparent(lo + 0.5, lo + 0.2),
+      "transparent (offset %g): a visible (or reversed) interval is called transparent", offset);
+    const double inf = std::numeric_limits<double>::infinity(), nan = std::nan("");
+    BV_CHECK(!tf.Transparent(nan, hi) && !tf.Transparent(lo, nan) && !tf.Transparent(-inf, inf),
+      "transparent (offset %g): NaN or the whole line called transparent", offset);
+    BV_CHECK(tf.Transparent(-inf, lo + 0.1) && tf.Transparent(lo + 0.95, inf),
+      "transparent (offset %g): an infinite bound beyond a transparent end is not", offset);
+  }
+  bv::TransferFunctionTable none;
+  BV_CHECK(!none.Transparent(0.0, 1.0), "transparent: an empty table");
+}
+
 int main()
 {
+  TestTransparent();
   TestBoxBounds();
   TestSharedFacesStore();
   TestSharedFaces();

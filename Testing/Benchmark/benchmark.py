@@ -2,7 +2,7 @@
 
     pvpython Testing/Benchmark/benchmark.py [--scenes bluntfin comb post warped32 ...]
         [--contenders ...] [--size 512] [--timeout 600] [--out-dir benchmark-results]
-        [--accuracy accuracy-results/results.json]
+        [--accuracy accuracy-results/results.json] [--transparent-below 0.3]
 
 Every (scene, contender) runs in its own pvpython process (clean peak-memory figures; a crash
 or timeout costs one cell of the table). Per run: first-frame time including all preprocessing
@@ -40,14 +40,14 @@ def memory_kb(key):
     return 0
 
 
-def worker(scene, contender, size, data_dir):
+def worker(scene, contender, size, data_dir, transparent_below=0.0):
     import bv_contenders as bc
 
     # The input grid (read before timing: all contenders start from the same structured grid).
     grid = bc.load_grid(scene, data_dir)
     if isinstance(grid, str):
         return {"skipped": grid}
-    prop = bc.make_property(grid)
+    prop = bc.make_property(grid, transparent_below)
     win, ren = bc.make_window(size)  # the context exists before timing
     rss0 = memory_kb("VmRSS")
 
@@ -62,6 +62,7 @@ def worker(scene, contender, size, data_dir):
         stats = {"cells": ours.GetNumberOfCellsRendered(), "samples": ours.GetNumberOfSamples(),
                  "segments": ours.GetNumberOfSegmentsComposited(),
                  "cycles": ours.GetNumberOfCellsInCycles(),
+                 "transparent": ours.GetNumberOfCellsTransparent(),
                  "setup_ms": ours.GetSetupTime(), "sort_ms": ours.GetSortTime(),
                  "composite_ms": ours.GetCompositeTime(), "display_ms": ours.GetDisplayTime(),
                  "state_bytes_per_cell": ours.GetStateMemorySize() / max(1, grid.GetNumberOfCells())}
@@ -83,12 +84,15 @@ def worker(scene, contender, size, data_dir):
               "peak_mb": max(0, memory_kb("VmHWM") - rss0) / 1024.0,
               "cells": grid.GetNumberOfCells(), "stats": stats}
     if ours is not None and contender == "bezier-tricubic":
-        # Thread scaling: one thread against all.
-        times = {}
-        for threads in (1, 2):
-            ours.SetNumberOfThreads(threads)
-            times[threads] = statistics.median(turned_frames(3))
-        result["threads_1_s"], result["threads_2_s"] = times[1], times[2]
+        # Thread scaling: one thread against two, frame by frame in turn (this machine's speed
+        # drifts over seconds: measured one after the other, a slow spell favoured one count).
+        times = {1: [], 2: []}
+        for _ in range(5):
+            for threads in (1, 2):
+                ours.SetNumberOfThreads(threads)
+                times[threads] += turned_frames(1)
+        result["threads_1_s"] = statistics.median(times[1])
+        result["threads_2_s"] = statistics.median(times[2])
     return result
 
 
@@ -103,10 +107,14 @@ def main():
     parser.add_argument("--accuracy", metavar="RESULTS_JSON",
                         help="results.json of Testing/Accuracy/accuracy.py on the same scenes and "
                              "size: adds each contender's PSNR against the reference")
+    parser.add_argument("--transparent-below", type=float, default=0.0, metavar="F",
+                        help="opacity 0 over the lowest fraction F of the data range (default 0: "
+                             "the paper's transfer function, as the accuracy script)")
     parser.add_argument("--worker", nargs=2, metavar=("SCENE", "CONTENDER"), help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.worker:
-        print("RESULT " + json.dumps(worker(args.worker[0], args.worker[1], args.size, args.data_dir)))
+        print("RESULT " + json.dumps(worker(args.worker[0], args.worker[1], args.size, args.data_dir,
+                                            args.transparent_below)))
         return
     os.makedirs(args.out_dir, exist_ok=True)
     results = {}
@@ -114,11 +122,13 @@ def main():
         for contender in args.contenders:
             res = bv_contenders.run_worker(
                 __file__, ["--worker", scene, contender, "--size", str(args.size),
-                           "--data-dir", args.data_dir], args.timeout)
+                           "--data-dir", args.data_dir,
+                           "--transparent-below", str(args.transparent_below)], args.timeout)
             results.setdefault(scene, {})[contender] = res
             print(scene, contender, json.dumps(res), flush=True)
     meta = {"date": time.strftime("%Y-%m-%d"), "machine": platform.node(),
-            "cpu_count": os.cpu_count(), "size": args.size}
+            "cpu_count": os.cpu_count(), "size": args.size,
+            "transparent_below": args.transparent_below}
     with open(os.path.join(args.out_dir, "results.json"), "w") as f:
         json.dump({"meta": meta, "results": results}, f, indent=1)
     accuracy = {}
@@ -147,7 +157,9 @@ def table(results, meta, accuracy=None):
     accuracy = accuracy or {}
     lines = ["Benchmark %s, %s, %d cores, %d² image. Times in seconds, memory in MB; PSNR (dB) "
              "against the reference renderer (Testing/Accuracy), where measured." % (
-                 meta["date"], meta["machine"], meta["cpu_count"], meta["size"]), "",
+                 meta["date"], meta["machine"], meta["cpu_count"], meta["size"]) + (
+                 " Opacity 0 over the lowest %g of the data range." % meta["transparent_below"]
+                 if meta.get("transparent_below") else ""), "",
              "| scene | contender | first frame | steady frame | peak memory added | PSNR | notes |",
              "|---|---|---|---|---|---|---|"]
     for scene, row in results.items():
@@ -166,6 +178,8 @@ def table(results, meta, accuracy=None):
                 note += "%s%.0f B/cell state, %.1f M segments/s" % (
                     "; " if note else "", r["stats"]["state_bytes_per_cell"],
                     r["stats"]["segments_per_second"] / 1e6)
+                if r["stats"].get("transparent"):
+                    note += "; %d cells skipped as transparent" % r["stats"]["transparent"]
             lines.append("| %s | %s | %s | %s | %s | %s | %s |" % (
                 scene, contender, fmt(r["first_s"]), fmt(r["steady_s"]), fmt(r["peak_mb"]), psnr,
                 note))

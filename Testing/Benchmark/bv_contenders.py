@@ -70,8 +70,10 @@ def diagonal(grid):
     return ((b[1] - b[0]) ** 2 + (b[3] - b[2]) ** 2 + (b[5] - b[4]) ** 2) ** 0.5
 
 
-def make_property(grid):
-    """The paper's hue ramp (blue low -> red high), opacity 0 -> 0.5, unit distance diagonal/20."""
+def make_property(grid, transparent_below=0.0):
+    """The paper's hue ramp (blue low -> red high), opacity 0 -> 0.5, unit distance diagonal/20.
+    With transparent_below f in (0, 1), the opacity is 0 over the lowest fraction f of the data
+    range and rises from there (a transfer function that hides part of the volume)."""
     from vtkmodules.vtkCommonDataModel import vtkPiecewiseFunction
     from vtkmodules.vtkRenderingCore import vtkColorTransferFunction, vtkVolumeProperty
     lo, hi = grid.GetPointData().GetScalars().GetRange()
@@ -82,6 +84,8 @@ def make_property(grid):
     color.AddHSVPoint(hi, 0.0, 1.0, 1.0)
     opacity = vtkPiecewiseFunction()
     opacity.AddPoint(lo, 0.0)
+    if 0.0 < transparent_below < 1.0:
+        opacity.AddPoint(lo + transparent_below * (hi - lo), 0.0)
     opacity.AddPoint(hi, 0.5)
     prop = vtkVolumeProperty()
     prop.SetColor(color)

@@ -7,6 +7,8 @@
 // 4. bad input: clear messages, no crash (no scalars, cell scalars, 2-D grid, mixed cells).
 // 5. progress is monotone, an abort stops the render; the state is a few dozen bytes per cell;
 // 6. threads: the one-thread image bit for bit, every cell counted once.
+// 7. cells of zero opacity over their data range are skipped, the image and depth the same
+//    bit for bit (Physical and PerLayer).
 #include "vtkBezierVolumeMapper.h"
 #include "vtkBezierVolumeSource.h"
 #include "vtkCallbackCommand.h"
@@ -466,7 +468,8 @@ void TestProgressAndAbort()
   const vtkIdType full = mapper->GetNumberOfCellsRendered();
   CHECK(starts == 1 && ends == 1, "render events: " << starts << " starts, " << ends << " ends");
   // Memory linear in the input and small: bytes of mapper state per cell of a 11^3-cell grid,
-  // within the performance goal's 64 (about 26 per frame, 24 for the cells' world boxes).
+  // within the performance goal's 64 (about 26 per frame, 32 for the cells' world boxes and
+  // data ranges).
   const double perCell = double(mapper->GetStateMemorySize()) / 1331.0;
   std::cout << "mapper state: " << perCell << " bytes per cell (structured input)\n";
   CHECK(perCell > 34.0 && perCell <= 64.0, "mapper state " << perCell << " bytes per cell");
@@ -628,8 +631,72 @@ void TestThreads()
   }
 }
 
+// 7. SkipTransparentCells: opacity 0 over the lower half of the data range and near its top.
+void TestTransparentCells()
+{
+  vtkNew<vtkBezierVolumeSource> source;
+  source->SetShapeToWarpedGrid();
+  source->SetDimensions(13, 13, 13);
+  source->Update();
+  double r[2];
+  vtkStructuredGrid::SafeDownCast(source->GetOutputDataObject(0))
+    ->GetPointData()
+    ->GetScalars()
+    ->GetRange(r);
+  auto property = HueRampProperty(r[0], r[1], 0.5, 0.4);
+  vtkPiecewiseFunction* opacity = property->GetScalarOpacity();
+  opacity->RemoveAllPoints();
+  opacity->AddPoint(r[0], 0.0);
+  opacity->AddPoint(r[0] + 0.5 * (r[1] - r[0]), 0.0);
+  opacity->AddPoint(r[0] + 0.8 * (r[1] - r[0]), 0.7);
+  opacity->AddPoint(r[0] + 0.9 * (r[1] - r[0]), 0.0);
+  opacity->AddPoint(r[1], 0.0);
+  View view;
+  view.Camera->SetPosition(2.2, -1.6, 2.4);
+  view.Camera->SetFocalPoint(0.5, 0.5, 0.5);
+  view.Camera->SetClippingRange(0.5, 10);
+  vtkNew<vtkBezierVolumeMapper> mapper;
+  mapper->SetInputConnection(source->GetOutputPort());
+  mapper->SetNumberOfThreads(2);
+  for (bool perLayer : { false, true })
+  {
+    mapper->SetOpacityMode(
+      perLayer ? vtkBezierVolumeMapper::PER_LAYER : vtkBezierVolumeMapper::PHYSICAL);
+    vtkNew<vtkFloatArray> rgba[2], depth[2];
+    vtkIdType rendered[2], transparent[2];
+    for (int skip : { 0, 1 })
+    {
+      mapper->SetSkipTransparentCells(skip);
+      CHECK(mapper->RenderImage(property, view.WorldToView(), view.Projection(), view.Size,
+              view.Size, rgba[skip], depth[skip]) == 1,
+        "transparent cells: RenderImage failed");
+      rendered[skip] = mapper->GetNumberOfCellsRendered();
+      transparent[skip] = mapper->GetNumberOfCellsTransparent();
+    }
+    vtkIdType differ = 0, covered = 0;
+    for (vtkIdType i = 0; i < rgba[0]->GetNumberOfValues(); ++i)
+      differ += rgba[0]->GetValue(i) != rgba[1]->GetValue(i) ? 1 : 0;
+    for (vtkIdType i = 0; i < depth[0]->GetNumberOfValues(); ++i)
+    {
+      differ += depth[0]->GetValue(i) != depth[1]->GetValue(i) ? 1 : 0;
+      covered += depth[0]->GetValue(i) < VTK_FLOAT_MAX ? 1 : 0;
+    }
+    std::cout << "transparent cells (" << (perLayer ? "PerLayer" : "Physical")
+              << "): " << transparent[1] << " skipped, " << rendered[1]
+              << " rendered (all: " << rendered[0] << "), " << differ << " values differ\n";
+    CHECK(differ == 0, "transparent cells: " << differ << " values differ when skipped");
+    CHECK(transparent[0] == 0 && transparent[1] > 200 && rendered[1] > 100 &&
+        rendered[1] + transparent[1] <= rendered[0] + 50 && rendered[1] < rendered[0] &&
+        covered > 500,
+      "transparent cells: " << transparent[1] << " skipped (" << transparent[0] << " when off), "
+                            << rendered[1] << " of " << rendered[0] << " rendered, " << covered
+                            << " pixels covered");
+  }
+}
+
 int TestBezierVolumeMapperNumbers(int, char*[])
 {
+  TestTransparentCells();
   TestThreads();
   TestStructuredEqualsBezier();
   TestDegreesAndGrey();
