@@ -291,7 +291,7 @@ public:
   {
     double Corners[4][5];
     uint64_t NetHash = 0; // the other 12 control points
-    int Steps[3];         // the step cap, in front of the near plane (1 or 0), 0
+    int Steps[2];         // the step cap, in front of the near plane (1 or 0)
     double Tolerance[2];  // the flatness range (< 0 without) and the step scale
     int Rect[4];
     int Size[2];
@@ -324,7 +324,6 @@ public:
       this->NetHash = h ^ (h >> 32);
       this->Steps[0] = maxSteps;
       this->Steps[1] = allInFront ? 1 : 0;
-      this->Steps[2] = 0;
       this->Tolerance[0] = range;
       this->Tolerance[1] = scale;
       this->Rect[0] = r.X0;
@@ -968,6 +967,19 @@ public:
   }
 
 private:
+  /// True when screen extent [x0, x1] x [y0, y1] holds no pixel centre of rect, with 1/256
+  /// pixel to spare. In front of the near plane a cell or face lies within the screen box of
+  /// its control points (the convex hull survives the projection), its scan-converted vertices
+  /// within 1/512 pixel more (fixed point): where this holds, it has no fragments.
+  static bool NoCentre(double x0, double y0, double x1, double y1, const PixelRect& rect)
+  {
+    constexpr double Spare = 1.0 / 256;
+    return !(std::max(std::ceil(x0 - Spare - 0.5), static_cast<double>(rect.X0)) <=
+        std::min(std::floor(x1 + Spare - 0.5), static_cast<double>(rect.X1 - 1)) &&
+      std::max(std::ceil(y0 - Spare - 0.5), static_cast<double>(rect.Y0)) <=
+        std::min(std::floor(y1 + Spare - 0.5), static_cast<double>(rect.Y1 - 1)));
+  }
+
   /// The pixels covering screen extent [x0, x1] x [y0, y1] (clamped to +-1e9), within rect.
   static PixelRect PixelBounds(double x0, double y0, double x1, double y1, const PixelRect& rect)
   {
@@ -1021,7 +1033,8 @@ private:
         y0 = std::min(y0, sy);
         y1 = std::max(y1, sy);
       }
-      box = PixelBounds(x0, y0, x1, y1, clip);
+      // A cell holding no pixel centre has nothing to composite (an empty box: culled).
+      box = NoCentre(x0, y0, x1, y1, clip) ? PixelRect{} : PixelBounds(x0, y0, x1, y1, clip);
     }
     return true;
   }
@@ -1246,6 +1259,26 @@ private:
         ijk[axis == 2 ? 1 : 2] = b;
         net[a + 4 * b] = ijk[0] + 4 * ijk[1] + 16 * ijk[2];
       }
+    // A face whose control points' screen box holds no pixel centre of box (NoCentre) has no
+    // fragments: it is not computed (nor kept: its neighbour skips it alike). Edge-on faces of
+    // thin cells: 48% of the LOx post's faces, 21% of the blunt fin's.
+    double fx0 = 1e300, fx1 = -1e300, fy0 = 1e300, fy1 = -1e300;
+    if (allInFront)
+    {
+      for (int i = 0; i < 16; ++i)
+      {
+        const double* p = oc + NC * net[i];
+        fx0 = std::min(fx0, p[6]);
+        fx1 = std::max(fx1, p[6]);
+        fy0 = std::min(fy0, p[7]);
+        fy1 = std::max(fy1, p[7]);
+      }
+      if (NoCentre(fx0, fy0, fx1, fy1, box))
+      {
+        ++this->EmptyFaces;
+        return;
+      }
+    }
     auto less = [oc](int p, int q)
     {
       for (int ch = 0; ch < 4; ++ch)
@@ -1297,20 +1330,8 @@ private:
     SharedFaces::Key key;
     // A face of a few pixels costs less to compute again than to keep: by the screen box of
     // its control points (the same bits in both cells), in front of the near plane.
-    bool early = shareIn && !allInFront;
-    if (shareIn && allInFront)
-    {
-      double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
-      for (int i = 0; i < 16; ++i)
-      {
-        const double* p = oc + NC * best[i];
-        x0 = std::min(x0, p[6]);
-        x1 = std::max(x1, p[6]);
-        y0 = std::min(y0, p[7]);
-        y1 = std::max(y1, p[7]);
-      }
-      early = (x1 - x0) * (y1 - y0) >= SharedFaces::MinPixels;
-    }
+    const bool early =
+      shareIn && (!allInFront || (fx1 - fx0) * (fy1 - fy0) >= SharedFaces::MinPixels);
     // The neighbour's fragments, when it kept them: the same pixels, depths and data bit for
     // bit. They lie within this cell's box too (the face is in both cells' hulls); checked all
     // the same.
@@ -1773,6 +1794,8 @@ private:
 public:
   /// Faces rendered by one cell, kept for its neighbour (not in PerLayer mode).
   SharedFaces Shared;
+  /// Faces skipped because their control points' screen box holds no pixel centre.
+  long long EmptyFaces = 0;
 
 private:
   ForwardDifferencer FD;

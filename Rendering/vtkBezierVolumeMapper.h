@@ -275,14 +275,14 @@ public:
 
   ///@{
   /**
-   * Render statistics of the last render: cells rendered, cells culled (off screen, hidden or
-   * behind saturated pixels), cells skipped (invalid, blanked, NaN, unsupported type), cells
-   * transparent (skipped by SkipTransparentCells: of zero opacity over their data range),
-   * forward-difference samples evaluated, segments composited, redundant sheet hits skipped,
-   * cells in visibility cycles, boundary faces joined to another cell's because their corners
-   * coincide (between blocks of a composite input or across a seam of one grid; counted when
-   * the input cache is built), and milliseconds per phase (setup: input and tables; sort;
-   * composite; display).
+   * Render statistics of the last render: cells rendered, cells culled (off screen, holding no
+   * pixel centre, hidden or behind saturated pixels), cells skipped (invalid, blanked, NaN,
+   * unsupported type), cells transparent (skipped by SkipTransparentCells: of zero opacity
+   * over their data range), forward-difference samples evaluated, segments composited,
+   * redundant sheet hits skipped, cells in visibility cycles, boundary faces joined to another
+   * cell's because their corners coincide (between blocks of a composite input or across a
+   * seam of one grid; counted when the input cache is built), and milliseconds per phase
+   * (setup: input and tables; sort; composite; display).
    */
   vtkGetMacro(NumberOfCellsRendered, vtkIdType);
   vtkGetMacro(NumberOfCellsCulled, vtkIdType);

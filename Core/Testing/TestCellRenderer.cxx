@@ -7,7 +7,8 @@
 // - so it does with the sheets' steps by flatness (the default) and with one step per pixel;
 // - so it does at extreme zoom (view angles of 0.05 and 0.0005 degrees: every cell thousands of
 //   pixels wide, rendered in tiles over the image), with the work per cell bounded by the
-//   pixels it covers;
+//   pixels it covers and the faces beyond the image skipped (no pixel centre in their control
+//   points' screen box);
 // - opaque depth in the middle of the slab cuts the path there;
 // - a single cell in PerLayer mode composites to alpha_voxel, with the thickness N to
 //   1 - (1 - a)^(1/N); None composites its segments at the raw opacity;
@@ -101,7 +102,8 @@ void RenderSlabCells(bv::CellRenderer& renderer, NodeFn&& node, const bv::Transf
       }
 }
 
-void RenderSlab(bv::OpacityMode mode, bv::Frame& frame, bv::RenderStatistics& stats,
+// Returns the faces skipped as covering no pixel centre.
+long long RenderSlab(bv::OpacityMode mode, bv::Frame& frame, bv::RenderStatistics& stats,
   double alpha = Alpha, double unitDistance = UnitDistance, int maxSteps = 256,
   bool adaptive = true)
 {
@@ -112,6 +114,7 @@ void RenderSlab(bv::OpacityMode mode, bv::Frame& frame, bv::RenderStatistics& st
   settings.AdaptiveSteps = adaptive;
   bv::CellRenderer renderer;
   RenderSlabCells(renderer, Node, Constant(alpha), settings, frame, stats);
+  return renderer.EmptyFaces;
 }
 
 void TestRasterizerWatertight()
@@ -160,7 +163,8 @@ void TestPhysicalSlab(
     for (auto& d : frame.OpaqueDepth)
       d = float(EyeZ - cut);
   bv::RenderStatistics stats;
-  RenderSlab(bv::OpacityMode::Physical, frame, stats, Alpha, UnitDistance, maxSteps, adaptive);
+  const long long empty =
+    RenderSlab(bv::OpacityMode::Physical, frame, stats, Alpha, UnitDistance, maxSteps, adaptive);
   int covered = 0, bad = 0;
   double worst = 0.0;
   for (int y = 0; y < size; ++y)
@@ -196,9 +200,14 @@ void TestPhysicalSlab(
   BV_CHECK(bad == 0, "%s%s: %d of %d pixels off 1 - (1 - a)^(ds/u) by more than 1%% (worst %.4f)",
     parallel ? "parallel" : "perspective", opaqueMiddle ? " cut" : "", bad, covered, worst);
   BV_CHECK(worst < 0.01, "worst relative error %.5f", worst);
-  std::printf("slab %s%s%s: %d pixels, worst relative error %.2e, %lld samples\n",
+  std::printf("slab %s%s%s: %d pixels, worst relative error %.2e, %lld samples, %lld faces "
+              "covering no pixel centre\n",
     parallel ? "parallel" : "perspective", opaqueMiddle ? " cut" : "",
-    adaptive ? "" : " (one step per pixel)", covered, worst, stats.Samples);
+    adaptive ? "" : " (one step per pixel)", covered, worst, stats.Samples, empty);
+  // Zoomed in, the faces beyond the image hold no pixel centre of it: they are skipped (and
+  // the closed form above holds without them).
+  if (fovy < 1.0)
+    BV_CHECK(empty >= 16, "zoomed slab: only %lld faces covering no pixel centre", empty);
   BV_CHECK(stats.Composited > 0 && stats.Cells + stats.Culled == (N - 1) * (N - 1) * (N - 1),
     "statistics: composited %lld cells %lld", stats.Composited, stats.Cells);
   if (opaqueMiddle)

@@ -72,15 +72,22 @@ int TestBezierVolumeMapperBluntFin(int argc, char* argv[])
   ren->ResetCamera();
   cam->Zoom(1.3);
   win->Render();
-  std::cout << "blunt fin: " << mapper->GetNumberOfCellsRendered() << " cells, "
+  std::cout << "blunt fin: " << mapper->GetNumberOfCellsRendered() << " cells ("
+            << mapper->GetNumberOfCellsCulled() << " culled), "
             << mapper->GetNumberOfSegmentsComposited() << " segments, "
             << mapper->GetNumberOfCellsInCycles() << " in visibility cycles, "
             << mapper->GetSetupTime() + mapper->GetSortTime() + mapper->GetCompositeTime()
             << " ms\n";
   int failures = 0;
-  if (mapper->GetNumberOfCellsRendered() < 30000)
+  // Every cell is valid and on screen: each is rendered or culled (at 320 x 240 a fifth of
+  // them hold no pixel centre), none skipped.
+  if (mapper->GetNumberOfCellsRendered() < 25000 || mapper->GetNumberOfCellsSkipped() != 0 ||
+    mapper->GetNumberOfCellsRendered() + mapper->GetNumberOfCellsCulled() != 37479)
   {
-    std::cerr << "expected most of the 37479 cells rendered\n";
+    std::cerr << "expected the 37479 cells rendered or culled, most rendered: "
+              << mapper->GetNumberOfCellsRendered() << " rendered, "
+              << mapper->GetNumberOfCellsCulled() << " culled, "
+              << mapper->GetNumberOfCellsSkipped() << " skipped\n";
     ++failures;
   }
   const int retVal = vtkRegressionTestImage(win);
