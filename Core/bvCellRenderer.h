@@ -937,7 +937,8 @@ public:
    * Screen bounds (pixels, clipped to rect) and smallest view depth of the world-space box
    * [lo, hi], from its eight corners: a cell inside it (the box of its control points) projects
    * within them, and lies no nearer. Cheaper than CellBounds (no control points), looser by
-   * the box's corners. A box reaching behind the near plane gets all of rect.
+   * the box's corners. A box reaching behind the near plane gets all of rect; one holding no
+   * pixel centre of rect (NoCentre) none.
    */
   static void BoxBounds(const double lo[3], const double hi[3], const Frame& frame,
     const PixelRect& rect, PixelRect& box, double& minDepth)
@@ -963,7 +964,9 @@ public:
       y0 = std::min(y0, sy);
       y1 = std::max(y1, sy);
     }
-    box = allInFront ? PixelBounds(x0, y0, x1, y1, rect) : rect;
+    box = !allInFront
+      ? rect
+      : (NoCentre(x0, y0, x1, y1, rect) ? PixelRect{} : PixelBounds(x0, y0, x1, y1, rect));
   }
 
 private:

@@ -333,7 +333,8 @@ public:
   /// skipped), its screen box and its depth key (smallest view depth of the corners of the
   /// world box of its control points), from the world boxes kept in Hulls. With a table, a
   /// cell whose control values all lie where its opacity is 0 keeps an empty box (it takes
-  /// part in the visibility order, but is not rendered). Returns the number of those cells.
+  /// part in the visibility order, but is not rendered). Returns the number of those cells;
+  /// Unseen counts the others of an empty box (off screen or holding no pixel centre).
   vtkIdType CellBoxes(
     bool trilinear, double beta, bool limit, const bv::TransferFunctionTable* transparent)
   {
@@ -342,11 +343,11 @@ public:
     this->Key.assign(static_cast<size_t>(ncells), 0.f);
     this->Box.assign(static_cast<size_t>(ncells), CompactRect{});
     this->Active.assign(static_cast<size_t>(ncells), 0);
-    std::atomic<vtkIdType> skipped{ 0 };
+    std::atomic<vtkIdType> skipped{ 0 }, unseen{ 0 };
     vtkSMPTools::For(0, ncells,
       [&](vtkIdType begin, vtkIdType end)
       {
-        vtkIdType n = 0;
+        vtkIdType n = 0, e = 0;
         for (vtkIdType c = begin; c < end; ++c)
         {
           const float* h = &this->Hulls[HullSize * static_cast<size_t>(c)];
@@ -360,13 +361,18 @@ public:
           this->Key[c] = static_cast<float>(minDepth);
           if (transparent && transparent->Transparent(h[6], h[7]))
             ++n;
+          else if (box.Empty())
+            ++e;
           else
             this->Box[c] = CompactRect(box);
         }
         skipped += n;
+        unseen += e;
       });
+    this->Unseen = unseen.load();
     return skipped.load();
   }
+  vtkIdType Unseen = 0;
 
   /// The world box and data range of every cell's control points (x0, y0, z0, x1, y1, z1, s0,
   /// s1, rounded outwards to float; NaN where the cell is skipped or a control point is not
@@ -1515,7 +1521,7 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
         total.Culled += f == 1 ? 1 : 0;
       }
       this->NumberOfCellsRendered = total.Cells;
-      this->NumberOfCellsCulled = total.Culled;
+      this->NumberOfCellsCulled = total.Culled + in.Unseen;
       this->NumberOfSamples = total.Samples;
       this->NumberOfSegmentsComposited = total.Composited;
       this->NumberOfRedundantSamples = total.Redundant;
