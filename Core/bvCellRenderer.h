@@ -58,10 +58,8 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <deque>
 #include <limits>
 #include <type_traits>
-#include <unordered_map>
 #include <vector>
 
 namespace bv
@@ -132,41 +130,30 @@ public:
     return this->Visible[i1 + 1] == this->Visible[i0];
   }
   /// out = r, g, b, a, ln(1 - a) at s.
-  void Lookup(double s, float out[5]) const
-  {
-    double x = (s - this->Lo) * this->Scale;
-    if (!(x > 0.0))
-      x = 0.0; // also NaN
-    const double last = this->Entries - 1;
-    if (x >= last)
-      x = last;
-    const int i = std::min(static_cast<int>(x), this->Entries - 2);
-    const float f = static_cast<float>(x - i);
-    const float* a = &this->Table[static_cast<size_t>(i) * 5];
-    for (int k = 0; k < 5; ++k)
-      out[k] = a[k] + f * (a[k + 5] - a[k]);
-  }
+  void Lookup(double s, float out[5]) const { this->LookupAt((s - this->Lo) * this->Scale, out); }
   /// The same in float (the renderer's segments, whose data values are float).
-  void Lookup(float s, float out[5]) const
-  {
-    float x = (s - this->LoF) * this->ScaleF;
-    if (!(x > 0.f))
-      x = 0.f; // also NaN
-    const float last = static_cast<float>(this->Entries - 1);
-    if (x >= last)
-      x = last;
-    const int i = std::min(static_cast<int>(x), this->Entries - 2);
-    const float f = x - static_cast<float>(i);
-    const float* a = &this->Table[static_cast<size_t>(i) * 5];
-    for (int k = 0; k < 5; ++k)
-      out[k] = a[k] + f * (a[k + 5] - a[k]);
-  }
+  void Lookup(float s, float out[5]) const { this->LookupAt((s - this->LoF) * this->ScaleF, out); }
   double GetRangeMin() const { return this->Lo; }
   double GetRangeMax() const { return this->Hi; }
   int GetSize() const { return this->Entries; }
   bool Empty() const { return this->Entries < 2; }
 
 private:
+  /// The table at x, in entries from its start (computed in T).
+  template <typename T>
+  void LookupAt(T x, float out[5]) const
+  {
+    if (!(x > T(0)))
+      x = T(0); // also NaN
+    const T last = static_cast<T>(this->Entries - 1);
+    if (x >= last)
+      x = last;
+    const int i = std::min(static_cast<int>(x), this->Entries - 2);
+    const float f = static_cast<float>(x - static_cast<T>(i));
+    const float* a = &this->Table[static_cast<size_t>(i) * 5];
+    for (int k = 0; k < 5; ++k)
+      out[k] = a[k] + f * (a[k + 5] - a[k]);
+  }
   std::vector<float> Table;
   std::vector<int> Visible; // entries [0, i) of opacity > 0, for Transparent
   double Lo = 0.0, Hi = 1.0, Scale = 1.0;
@@ -684,23 +671,21 @@ public:
       {
         if constexpr (!decltype(withW)::value)
           wp = 0.f;
+        const size_t l = local(x, y);
+        HitCount& n = this->FaceHitCount[l];
+        if (n == 0)
         {
-          const size_t l = local(x, y);
-          HitCount& n = this->FaceHitCount[l];
-          if (n == 0)
-          {
-            this->Entry[l] = this->Exit[l] = Hit{ d, s, wp };
-            this->Prev[l] = this->GapStart[l] = Hit{ nan, 0.f, 0.f };
-            this->Stamp[l] = -1;
-          }
-          else if (d < this->Entry[l].D)
-            this->Entry[l] = Hit{ d, s, wp };
-          else if (d > this->Exit[l].D)
-            this->Exit[l] = Hit{ d, s, wp };
-          if (n < 4)
-            this->FaceHits[4 * l + n] = Hit{ d, s, wp };
-          n = static_cast<HitCount>(std::min(n + 1, 5));
+          this->Entry[l] = this->Exit[l] = Hit{ d, s, wp };
+          this->Prev[l] = this->GapStart[l] = Hit{ nan, 0.f, 0.f };
+          this->Stamp[l] = -1;
         }
+        else if (d < this->Entry[l].D)
+          this->Entry[l] = Hit{ d, s, wp };
+        else if (d > this->Exit[l].D)
+          this->Exit[l] = Hit{ d, s, wp };
+        if (n < 4)
+          this->FaceHits[4 * l + n] = Hit{ d, s, wp };
+        n = static_cast<HitCount>(std::min(n + 1, 5));
       };
     };
     for (int face = 0; face < 6; ++face)

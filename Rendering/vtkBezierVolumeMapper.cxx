@@ -333,9 +333,9 @@ public:
   /// skipped), its screen box and its depth key (smallest view depth of the corners of the
   /// world box of its control points), from the world boxes kept in Hulls. With a table, a
   /// cell whose control values all lie where its opacity is 0 keeps an empty box (it takes
-  /// part in the visibility order, but is not rendered). Returns the number of those cells;
-  /// Unseen counts the others of an empty box (off screen or holding no pixel centre).
-  vtkIdType CellBoxes(
+  /// part in the visibility order, but is not rendered), counted in Transparent; Unseen
+  /// counts the others of an empty box (off screen or holding no pixel centre).
+  void CellBoxes(
     bool trilinear, double beta, bool limit, const bv::TransferFunctionTable* transparent)
   {
     const vtkIdType ncells = this->NumberOfCells();
@@ -369,10 +369,10 @@ public:
         skipped += n;
         unseen += e;
       });
+    this->Transparent = skipped.load();
     this->Unseen = unseen.load();
-    return skipped.load();
   }
-  vtkIdType Unseen = 0;
+  vtkIdType Transparent = 0, Unseen = 0;
 
   /// The world box and data range of every cell's control points (x0, y0, z0, x1, y1, z1, s0,
   /// s1, rounded outwards to float; NaN where the cell is skipped or a control point is not
@@ -1217,8 +1217,8 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
     [&]()
     {
       // Per cell: active, depth key, screen box (empty where the cell is transparent).
-      this->NumberOfCellsTransparent =
-        in.CellBoxes(trilinear, beta, limit, this->SkipTransparentCells ? &table : nullptr);
+      in.CellBoxes(trilinear, beta, limit, this->SkipTransparentCells ? &table : nullptr);
+      this->NumberOfCellsTransparent = in.Transparent;
       vtkIdType inactive = 0;
       for (uint8_t a : in.Active)
         inactive += a ? 0 : 1;

@@ -81,6 +81,14 @@ struct View
   vtkMatrix4x4* Projection() { return this->Camera->GetProjectionTransformMatrix(1.0, -1, 1); }
 };
 
+// The camera of the warped-grid scenes (threads, transparent cells): oblique, from above.
+void ObliqueCamera(View& view)
+{
+  view.Camera->SetPosition(2.2, -1.6, 2.4);
+  view.Camera->SetFocalPoint(0.5, 0.5, 0.5);
+  view.Camera->SetClippingRange(0.5, 10);
+}
+
 bool Render(
   vtkBezierVolumeMapper* mapper, vtkVolumeProperty* property, View& view, vtkFloatArray* rgba)
 {
@@ -600,9 +608,7 @@ void TestThreads()
   source->SetDimensions(13, 13, 13);
   auto property = HueRampProperty(0.0, 1.0, 0.5, 0.4);
   View view;
-  view.Camera->SetPosition(2.2, -1.6, 2.4);
-  view.Camera->SetFocalPoint(0.5, 0.5, 0.5);
-  view.Camera->SetClippingRange(0.5, 10);
+  ObliqueCamera(view);
   vtkNew<vtkBezierVolumeMapper> mapper;
   mapper->SetInputConnection(source->GetOutputPort());
   vtkNew<vtkFloatArray> one, many;
@@ -652,9 +658,7 @@ void TestTransparentCells()
   opacity->AddPoint(r[0] + 0.9 * (r[1] - r[0]), 0.0);
   opacity->AddPoint(r[1], 0.0);
   View view;
-  view.Camera->SetPosition(2.2, -1.6, 2.4);
-  view.Camera->SetFocalPoint(0.5, 0.5, 0.5);
-  view.Camera->SetClippingRange(0.5, 10);
+  ObliqueCamera(view);
   vtkNew<vtkBezierVolumeMapper> mapper;
   mapper->SetInputConnection(source->GetOutputPort());
   mapper->SetNumberOfThreads(2);
