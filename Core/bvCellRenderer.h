@@ -30,7 +30,8 @@
  *   per sheet, no seams; a per-pixel stamp keeps a folded sheet from compositing a pixel twice
  *   (the paper's redundancy test);
  * - the cell's six faces are scan-converted too and give each pixel's entry and exit of the
- *   ray (a face shared with a cell rendered before is taken from it: SharedFaces); the ray's
+ *   ray (a face shared with a cell rendered before is taken from it, found by the id the
+ *   caller gave it or by its canonical net: SharedById, SharedFaces); the ray's
  *   path through the cell is cut into segments at the sheets' hits, entry and exit included,
  *   so the segments' lengths telescope to the path length through the volume; where a ray
  *   leaves a (non-convex) cell and enters it again (four face hits), the gap between is left
@@ -55,6 +56,7 @@
 #include <glm/glm.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -214,9 +216,14 @@ struct Frame
   std::vector<Pixel> Color;
   std::vector<float> OpaqueDepth, FrontDepth;
   std::vector<float> RayFactor; ///< physical length per unit of view depth along each pixel's ray
+  /// A number no other Setup in this process has given: faces kept by their ids
+  /// (RenderCell's faceIds) are only given back within the frame that computed them.
+  uint64_t Serial = 0;
 
   void Setup(int width, int height, const glm::dmat4& worldToView, const glm::dmat4& viewToClip)
   {
+    static std::atomic<uint64_t> serials{ 0 };
+    this->Serial = ++serials;
     this->Width = std::max(width, 0);
     this->Height = std::max(height, 0);
     this->WorldToView = worldToView;
@@ -258,90 +265,141 @@ struct Frame
   }
 };
 
+/// A fragment of a face kept for the neighbour that shares the face (SharedFaces).
+struct FaceFragment
+{
+  int X, Y;
+  float D, S;
+};
+
 /**
- * The fragments of faces rendered by one cell, kept for the neighbour that shares the face: a
- * face is identified by its canonical control net (clip x, y, w, depth, data; its corners
+ * A face identified by its canonical control net (clip x, y, w, depth, data; its corners
  * exactly, the other 12 points by a 64-bit hash) and what decides its step counts with it, the
- * rectangle and the image, which together determine its fragments exactly. Each face is given
- * back once (a face has two cells) and dropped; the oldest are dropped beyond MaxFragments (16
- * bytes each), so memory stays bounded whatever the order of the cells.
+ * rectangle and the image, which together determine its fragments exactly.
  */
-class SharedFaces
+struct FaceNetKey
+{
+  double Corners[4][5];
+  uint64_t NetHash = 0; // the other 12 control points
+  int Steps[2];         // the step cap, in front of the near plane (1 or 0)
+  double Tolerance[2];  // the flatness range (< 0 without) and the step scale
+  int Rect[4];
+  int Size[2];
+  double Near = 0.0; // the near plane decides which vertices are valid
+  uint64_t Hash = 0;
+  /// The canonical net and what, with it, decides the face's step counts and fragments:
+  /// the cell's flatness range (< 0 without), step scale and cap, whether it lies in front
+  /// of the near plane, the rectangle and the frame.
+  template <int NF>
+  void Set(const double (*net)[NF], bool allInFront, int maxSteps, double range, double scale,
+    const PixelRect& r, const Frame& frame)
+  {
+    int corner = 0;
+    for (int i : { 0, 3, 12, 15 })
+    {
+      for (int ch = 0; ch < 5; ++ch)
+        this->Corners[corner][ch] = net[i][ch];
+      ++corner;
+    }
+    // The other 12 points by a multiplicative hash of their words: each step is a
+    // bijection of the state, so nets differing in one word always differ in it.
+    uint64_t h = 0x9e3779b97f4a7c15ull;
+    for (int i : { 1, 2, 4, 5, 6, 7, 8, 9, 10, 11, 13, 14 })
+      for (int ch = 0; ch < 5; ++ch)
+      {
+        uint64_t w;
+        std::memcpy(&w, &net[i][ch], sizeof(w));
+        h = (h ^ w) * 0xff51afd7ed558ccdull;
+      }
+    this->NetHash = h ^ (h >> 32);
+    this->Steps[0] = maxSteps;
+    this->Steps[1] = allInFront ? 1 : 0;
+    this->Tolerance[0] = range;
+    this->Tolerance[1] = scale;
+    this->Rect[0] = r.X0;
+    this->Rect[1] = r.Y0;
+    this->Rect[2] = r.X1;
+    this->Rect[3] = r.Y1;
+    this->Size[0] = frame.Width;
+    this->Size[1] = frame.Height;
+    this->Near = frame.NearDepth;
+    uint64_t c;
+    std::memcpy(&c, &this->Corners[0][0], sizeof(c));
+    this->Hash = this->NetHash ^ (c * 0xc4ceb9fe1a85ec53ull);
+  }
+  bool operator==(const FaceNetKey& o) const
+  {
+    return this->NetHash == o.NetHash &&
+      std::memcmp(this->Corners, o.Corners, sizeof(this->Corners)) == 0 &&
+      std::memcmp(this->Steps, o.Steps, sizeof(this->Steps)) == 0 &&
+      std::memcmp(this->Tolerance, o.Tolerance, sizeof(this->Tolerance)) == 0 &&
+      std::memcmp(this->Rect, o.Rect, sizeof(this->Rect)) == 0 &&
+      std::memcmp(this->Size, o.Size, sizeof(this->Size)) == 0 &&
+      std::memcmp(&this->Near, &o.Near, sizeof(this->Near)) == 0;
+  }
+};
+
+/**
+ * A face identified by the id its cells gave it (RenderCell's faceIds: the same in both cells
+ * of the face, no other face's within the frame) and what, with its control net, decides its
+ * fragments: the frame (its Serial), the cell's step cap and near-plane state, the flatness
+ * range, the step scale and the rectangle. 64 bytes, against FaceNetKey's 232: the store's
+ * working set stays in cache when every face is kept.
+ */
+struct FaceIdKey
+{
+  int64_t Id = -1;
+  uint64_t Serial = 0;
+  int Steps[2];
+  int Rect[4];
+  double Tolerance[2];
+  uint64_t Hash = 0;
+  void Set(int64_t id, bool allInFront, int maxSteps, double range, double scale,
+    const PixelRect& r, const Frame& frame)
+  {
+    this->Id = id;
+    this->Serial = frame.Serial;
+    this->Steps[0] = maxSteps;
+    this->Steps[1] = allInFront ? 1 : 0;
+    this->Rect[0] = r.X0;
+    this->Rect[1] = r.Y0;
+    this->Rect[2] = r.X1;
+    this->Rect[3] = r.Y1;
+    this->Tolerance[0] = range;
+    this->Tolerance[1] = scale;
+    uint64_t h = (static_cast<uint64_t>(id) ^ (this->Serial << 40)) * 0x9e3779b97f4a7c15ull;
+    this->Hash = h ^ (h >> 32);
+  }
+  bool operator==(const FaceIdKey& o) const
+  {
+    return this->Id == o.Id && this->Serial == o.Serial &&
+      std::memcmp(this->Steps, o.Steps, sizeof(this->Steps)) == 0 &&
+      std::memcmp(this->Rect, o.Rect, sizeof(this->Rect)) == 0 &&
+      std::memcmp(this->Tolerance, o.Tolerance, sizeof(this->Tolerance)) == 0;
+  }
+};
+
+/**
+ * The fragments of faces rendered by one cell, kept for the neighbour that shares the face,
+ * by key (FaceNetKey, FaceIdKey). Each face is given back once (a face has two cells) and
+ * dropped; the oldest are dropped beyond MaxFragments (16 bytes each), so memory stays bounded
+ * whatever the order of the cells.
+ */
+template <typename KeyT>
+class FaceStore
 {
 public:
-  struct Fragment
-  {
-    int X, Y;
-    float D, S;
-  };
-  struct Key
-  {
-    double Corners[4][5];
-    uint64_t NetHash = 0; // the other 12 control points
-    int Steps[2];         // the step cap, in front of the near plane (1 or 0)
-    double Tolerance[2];  // the flatness range (< 0 without) and the step scale
-    int Rect[4];
-    int Size[2];
-    double Near = 0.0; // the near plane decides which vertices are valid
-    uint64_t Hash = 0;
-    /// The canonical net and what, with it, decides the face's step counts and fragments:
-    /// the cell's flatness range (< 0 without), step scale and cap, whether it lies in front
-    /// of the near plane, the rectangle and the frame.
-    template <int NF>
-    void Set(const double (*net)[NF], bool allInFront, int maxSteps, double range, double scale,
-      const PixelRect& r, const Frame& frame)
-    {
-      int corner = 0;
-      for (int i : { 0, 3, 12, 15 })
-      {
-        for (int ch = 0; ch < 5; ++ch)
-          this->Corners[corner][ch] = net[i][ch];
-        ++corner;
-      }
-      // The other 12 points by a multiplicative hash of their words: each step is a
-      // bijection of the state, so nets differing in one word always differ in it.
-      uint64_t h = 0x9e3779b97f4a7c15ull;
-      for (int i : { 1, 2, 4, 5, 6, 7, 8, 9, 10, 11, 13, 14 })
-        for (int ch = 0; ch < 5; ++ch)
-        {
-          uint64_t w;
-          std::memcpy(&w, &net[i][ch], sizeof(w));
-          h = (h ^ w) * 0xff51afd7ed558ccdull;
-        }
-      this->NetHash = h ^ (h >> 32);
-      this->Steps[0] = maxSteps;
-      this->Steps[1] = allInFront ? 1 : 0;
-      this->Tolerance[0] = range;
-      this->Tolerance[1] = scale;
-      this->Rect[0] = r.X0;
-      this->Rect[1] = r.Y0;
-      this->Rect[2] = r.X1;
-      this->Rect[3] = r.Y1;
-      this->Size[0] = frame.Width;
-      this->Size[1] = frame.Height;
-      this->Near = frame.NearDepth;
-      uint64_t c;
-      std::memcpy(&c, &this->Corners[0][0], sizeof(c));
-      this->Hash = this->NetHash ^ (c * 0xc4ceb9fe1a85ec53ull);
-    }
-    bool operator==(const Key& o) const
-    {
-      return this->NetHash == o.NetHash &&
-        std::memcmp(this->Corners, o.Corners, sizeof(this->Corners)) == 0 &&
-        std::memcmp(this->Steps, o.Steps, sizeof(this->Steps)) == 0 &&
-        std::memcmp(this->Tolerance, o.Tolerance, sizeof(this->Tolerance)) == 0 &&
-        std::memcmp(this->Rect, o.Rect, sizeof(this->Rect)) == 0 &&
-        std::memcmp(this->Size, o.Size, sizeof(this->Size)) == 0 &&
-        std::memcmp(&this->Near, &o.Near, sizeof(this->Near)) == 0;
-    }
-  };
+  using Key = KeyT;
+  using Fragment = FaceFragment;
 
   /// Fragments kept at most over all faces (default 256 k, 4 MB), in a ring grown as it
   /// fills: the oldest are overwritten, and their faces computed again by the neighbour. A face
   /// of more fragments is not kept.
   size_t MaxFragments = size_t(1) << 18;
-  /// Faces kept at most (default 16 k, their keys 4 MB), also in a ring.
-  size_t MaxFaces = size_t(1) << 14;
+  /// Faces kept at most, also in a ring: by default 16 k by control net (their entries
+  /// 4 MB), 64 k by id (5 MB; the faces between the cells rendered and those to come, about
+  /// three per cell of a grid's cross-section, stay kept on a 128^3 grid).
+  size_t MaxFaces = sizeof(KeyT) <= sizeof(FaceIdKey) ? size_t(1) << 16 : size_t(1) << 14;
   /// Faces given back to their second cell.
   long long Hits = 0;
   /// Faces whose control points' screen box is smaller (pixels) are not kept: computing them
@@ -496,6 +554,8 @@ private:
   uint64_t Head = 0, Kept = 0;
   size_t Cap = 0, Faces = 0; // the limits the rings and index were set up for
 };
+using SharedFaces = FaceStore<FaceNetKey>;
+using SharedFaceIds = FaceStore<FaceIdKey>;
 
 /**
  * Renders cells into a Frame. One instance per thread; RenderCell writes only the pixels of
@@ -504,6 +564,9 @@ private:
 class CellRenderer
 {
 public:
+  /// RenderCell's faceIds: a face that is not shared (the grid's boundary), a face keyed by its
+  /// control net.
+  static constexpr int64_t NotShared = -2, UnknownFace = -1;
   /// Channels of a control point: clip x, y, w, view depth, data, the parametric w of the
   /// sheet axis (the forward differences run on the first five, face meshes on the first NF),
   /// and its screen x, y in pixels (for step counts; set when the cell is in front of the near
@@ -514,9 +577,17 @@ public:
    * Renders one cell whose 64 control points of 4 channels (x, y, z, data; world coordinates)
    * are laid out as in bvBernstein.h, under what the frame holds, within rect. Returns false
    * (and counts it Invalid) when a control point is not finite.
+   *
+   * faceIds, when given, names the cell's six faces (2 axis + side, side 1 at parametric
+   * coordinate 1 of the axis): an id >= 0 the same in both cells of a face and no other face's
+   * within the frame (the caller guarantees that both pass the same face control net), so a
+   * face is kept and found by its id (SharedById) whatever its size, without its canonical net;
+   * NotShared for a face on the boundary (no second cell: not kept), UnknownFace to key it by
+   * its net (SharedFaces).
    */
   bool RenderCell(const double* ctrl, const TransferFunctionTable& tf,
-    const RenderSettings& settings, Frame& frame, const PixelRect& rect, RenderStatistics& stats)
+    const RenderSettings& settings, Frame& frame, const PixelRect& rect, RenderStatistics& stats,
+    const int64_t* faceIds = nullptr)
   {
     const PixelRect clip = rect.Intersect(frame.Bounds());
     if (clip.Empty() || tf.Empty())
@@ -692,12 +763,16 @@ public:
     {
       const PixelRect* shareIn = share ? &clip : nullptr;
       const double faceRange = settings.AdaptiveSteps ? range : -1.0;
+      const int n = face / 2, index = (face % 2) * 3;
+      // The oriented face (n, index) is the cell's face of axis axes[n], reversed by flip[n].
+      const int64_t id =
+        faceIds ? faceIds[2 * axes[n] + ((flip[n] ? 3 - index : index) == 3 ? 1 : 0)] : UnknownFace;
       if (settings.Opacity == OpacityMode::PerLayer)
-        this->RenderFace(frame, oc, face / 2, (face % 2) * 3, scale, maxSteps, allInFront,
-          faceRange, box, shareIn, faceFragment(std::true_type{}));
+        this->RenderFace(frame, oc, n, index, scale, maxSteps, allInFront, faceRange, box, shareIn,
+          id, faceFragment(std::true_type{}));
       else
-        this->RenderFace(frame, oc, face / 2, (face % 2) * 3, scale, maxSteps, allInFront,
-          faceRange, box, shareIn, faceFragment(std::false_type{}));
+        this->RenderFace(frame, oc, n, index, scale, maxSteps, allInFront, faceRange, box, shareIn,
+          id, faceFragment(std::false_type{}));
     }
     // A cell that is not convex along a pixel's ray (the paper's torus: a quarter turn per
     // cell) has four face hits there: in, out, in again, out. The gap between the second and
@@ -1234,7 +1309,7 @@ private:
   template <typename Fragment>
   void RenderFace(const Frame& frame, const double* oc, int axis, int index, double scale,
     int maxSteps, bool allInFront, double range, const PixelRect& box, const PixelRect* shareIn,
-    Fragment&& fragment)
+    int64_t faceId, Fragment&& fragment)
   {
     // Face net f(a, b), a, b in 0..3, as indices into oc.
     int net[16];
@@ -1266,6 +1341,17 @@ private:
         ++this->EmptyFaces;
         return;
       }
+    }
+    // A face its cells named (faceId >= 0) is kept whatever its size and found by its id,
+    // before its canonical net is made (SharedById); a face with no second cell is not kept.
+    const bool byId = shareIn && faceId >= 0;
+    bool byNet = shareIn && faceId == UnknownFace;
+    FaceIdKey idKey;
+    if (byId)
+    {
+      idKey.Set(faceId, allInFront, maxSteps, range, scale, *shareIn, frame);
+      if (GiveBack(this->SharedById, this->SharedById.Find(idKey), box, fragment))
+        return;
     }
     auto less = [oc](int p, int q)
     {
@@ -1319,23 +1405,11 @@ private:
     // A face of a few pixels costs less to compute again than to keep: by the screen box of
     // its control points (the same bits in both cells), in front of the near plane.
     const bool early =
-      shareIn && (!allInFront || (fx1 - fx0) * (fy1 - fy0) >= SharedFaces::MinPixels);
-    // The neighbour's fragments, when it kept them: the same pixels, depths and data bit for
-    // bit. They lie within this cell's box too (the face is in both cells' hulls); checked all
-    // the same.
+      byNet && (!allInFront || (fx1 - fx0) * (fy1 - fy0) >= SharedFaces::MinPixels);
     auto shared = [&]()
     {
       key.Set(cnet, allInFront, maxSteps, range, scale, *shareIn, frame);
-      const long kept = this->Shared.Find(key);
-      if (kept < 0)
-        return false;
-      const SharedFaces::Fragment* f = this->Shared.Fragments(kept);
-      for (size_t i = 0, n = this->Shared.Count(kept); i < n; ++i)
-        if (f[i].X >= box.X0 && f[i].X < box.X1 && f[i].Y >= box.Y0 && f[i].Y < box.Y1)
-          fragment(f[i].X, f[i].Y, f[i].D, f[i].S, 0.f);
-      this->Shared.Release(kept);
-      ++this->Shared.Hits;
-      return true;
+      return GiveBack(this->Shared, this->Shared.Find(key), box, fragment);
     };
     if (early && shared())
       return;
@@ -1403,14 +1477,15 @@ private:
     }
     // A face of a smaller box is kept when its lattice has MinQuads quads at least (found
     // after its step counts, then).
-    if (shareIn && !early)
+    if (byNet && !early)
     {
       if (fn[0] * fn[1] < SharedFaces::MinQuads)
-        shareIn = nullptr;
+        byNet = false;
       else if (shared())
         return;
     }
-    std::vector<SharedFaces::Fragment>* keep = shareIn ? &this->Shared.Begin() : nullptr;
+    std::vector<FaceFragment>* keep =
+      byId ? &this->SharedById.Begin() : (byNet ? &this->Shared.Begin() : nullptr);
     auto raster = [&](int x, int y, float d, float s, float wp)
     {
       if (keep)
@@ -1442,8 +1517,27 @@ private:
       this->FaceTile(frame, cnet, fn, 0, fn[0], 0, fn[1], box, raster);
     else
       this->TiledPatch(frame, cnet, fn, Tile{ 0, fn[0], 0, fn[1] }, box, raster);
-    if (keep)
+    if (keep && byId)
+      this->SharedById.Keep(idKey);
+    else if (keep)
       this->Shared.Keep(key);
+  }
+
+  /// The neighbour's fragments of face kept in store (-1: none), given to fragment: the same
+  /// pixels, depths and data bit for bit as computing the face again. They lie within this
+  /// cell's box too (the face is in both cells' hulls); checked all the same. False for none.
+  template <typename Store, typename Fragment>
+  static bool GiveBack(Store& store, long kept, const PixelRect& box, Fragment& fragment)
+  {
+    if (kept < 0)
+      return false;
+    const FaceFragment* f = store.Fragments(kept);
+    for (size_t i = 0, n = store.Count(kept); i < n; ++i)
+      if (f[i].X >= box.X0 && f[i].X < box.X1 && f[i].Y >= box.Y0 && f[i].Y < box.Y1)
+        fragment(f[i].X, f[i].Y, f[i].D, f[i].S, 0.f);
+    store.Release(kept);
+    ++store.Hits;
+    return true;
   }
 
   /// The net's edges: e = 0, 1 the rows b = 0, 3 (along a), e = 2, 3 the columns a = 0, 3
@@ -1636,6 +1730,20 @@ private:
   void FaceTile(const Frame& frame, const double (*cnet)[NF], const int fn[2], int p0, int p1,
     int q0, int q1, const PixelRect& box, Fragment&& fragment)
   {
+    if (fn[0] == 1 && fn[1] == 1 && p0 == 0 && p1 == 1 && q0 == 0 && q1 == 1)
+    {
+      // One quad (a flat face, a small sheet): its vertices are the net's corners, what the
+      // evaluation below gives (Bernstein weights exactly 1 and 0 at the ends).
+      this->Mesh.resize(4);
+      const int corners[4] = { 0, 3, 12, 15 };
+      for (int i = 0; i < 4; ++i)
+      {
+        const double* c = cnet[corners[i]];
+        this->Project(frame, c, static_cast<float>(c[5]), this->Mesh[static_cast<size_t>(i)]);
+      }
+      RasterizeMesh(this->Mesh.data(), 1, 1, box, fragment);
+      return;
+    }
     Basis(fn[0], p0, p1, this->Bases[0]);
     Basis(fn[1], q0, q1, this->Bases[1]);
     const int np = p1 - p0 + 1;
@@ -1780,8 +1888,10 @@ private:
   }
 
 public:
-  /// Faces rendered by one cell, kept for its neighbour (not in PerLayer mode).
+  /// Faces rendered by one cell, kept for its neighbour (not in PerLayer mode): by their
+  /// control nets, and by the ids RenderCell was given.
   SharedFaces Shared;
+  SharedFaceIds SharedById;
   /// Faces skipped because their control points' screen box holds no pixel centre.
   long long EmptyFaces = 0;
 

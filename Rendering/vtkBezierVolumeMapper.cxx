@@ -314,6 +314,62 @@ public:
     return it == this->Joined.end() ? -1 : it->second;
   }
 
+  /// The ids of cell c's six faces for the renderer (bv::CellRenderer::RenderCell): 6 m + g
+  /// for the face g of the lower-numbered cell m of the two sharing it in its block; NotShared
+  /// where it has no neighbour; UnknownFace (keyed by its control net) for faces joined across
+  /// blocks or seams and where two faces join the same pair of unstructured cells.
+  void FaceIds(int64_t c, int64_t ids[6]) const
+  {
+    const vtkBezierVolumeBlock& b = this->BlockOf(c);
+    const int64_t local = c - b.Offset;
+    auto outside = [&](int f)
+    {
+      return this->Joined.empty() || this->Joined.find(6 * c + f) == this->Joined.end()
+        ? bv::CellRenderer::NotShared
+        : bv::CellRenderer::UnknownFace;
+    };
+    if (b.Structured)
+    {
+      // A structured neighbour through face f meets it with its face f ^ 1, and no other.
+      const int64_t ni = b.Cells[0], nij = ni * b.Cells[1];
+      const int64_t ijk[3] = { local % ni, (local / ni) % b.Cells[1], local / nij };
+      const int64_t stride[3] = { 1, ni, nij };
+      for (int f = 0; f < 6; ++f)
+      {
+        const int axis = f / 2;
+        const bool up = (f & 1) != 0;
+        if (up ? ijk[axis] + 1 >= b.Cells[axis] : ijk[axis] == 0)
+          ids[f] = outside(f);
+        else
+          ids[f] = up ? 6 * c + f : 6 * (c - stride[axis]) + (f ^ 1);
+      }
+      return;
+    }
+    for (int f = 0; f < 6; ++f)
+    {
+      const int64_t m = b.Neighbour(local, f);
+      if (m < 0)
+      {
+        ids[f] = outside(f);
+        continue;
+      }
+      int back = -1, toward = 0, from = 0;
+      for (int g = 0; g < 6; ++g)
+      {
+        toward += b.Neighbour(local, g) == m ? 1 : 0;
+        if (b.Neighbour(m, g) == local)
+        {
+          back = g;
+          ++from;
+        }
+      }
+      if (toward != 1 || from != 1)
+        ids[f] = bv::CellRenderer::UnknownFace;
+      else
+        ids[f] = local < m ? 6 * c + f : 6 * (m + b.Offset) + back;
+    }
+  }
+
   /// 64 control points (x, y, z, scalar) of cell c. False when the cell is skipped.
   bool ControlPoints(vtkIdType c, bool trilinear, double beta, bool limit, double* out,
     std::vector<double>& scratch) const
@@ -1405,11 +1461,15 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
           // The faces kept for neighbours: one store per thread, taken by its bands in turn
           // (its memory allocated once a frame, not per band).
           bv::SharedFaces faces;
+          bv::SharedFaceIds facesById;
+          int64_t faceIds[6];
           for (Band* b = take(); b; b = take())
           {
             bv::CellRenderer& renderer = b->Renderer;
             faces.Reset();
+            facesById.Reset();
             std::swap(renderer.Shared, faces);
+            std::swap(renderer.SharedById, facesById);
             // Counted on this thread's stack: adjacent bands' counters share cache lines.
             bv::RenderStatistics st = b->Stats;
             for (;;)
@@ -1428,7 +1488,8 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
                   in.ControlPoints(c, trilinear, beta, limit, ctrl, b->Scratch))
                 {
                   const long long cells = st.Cells;
-                  renderer.RenderCell(ctrl, table, settings, frame, band, st);
+                  in.FaceIds(c, faceIds);
+                  renderer.RenderCell(ctrl, table, settings, frame, band, st, faceIds);
                   seen[c].fetch_or(st.Cells > cells ? 3 : 1, std::memory_order_relaxed);
                 }
                 if (in.Cycle[o] == bv::EndOfCycle)
@@ -1437,6 +1498,7 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
               advance((last - first) * static_cast<size_t>(band.Y1 - band.Y0));
             }
             std::swap(renderer.Shared, faces);
+            std::swap(renderer.SharedById, facesById);
             b->Stats = st;
           }
         }

@@ -85,19 +85,34 @@ bv::TransferFunctionTable Ramp(float green, float alpha)
 template <typename NodeFn>
 void RenderSlabCells(bv::CellRenderer& renderer, NodeFn&& node, const bv::TransferFunctionTable& tf,
   const bv::RenderSettings& settings, bv::Frame& frame, bv::RenderStatistics& stats,
-  bool backToFront = false)
+  bool backToFront = false, bool faceIds = false, int layers = N - 1)
 {
   const int dims[3] = { N, N, N };
   std::vector<double> ctrl(64 * 4), scratch;
   auto ok = [](int, int, int) { return true; };
-  for (int layer = 0; layer < N - 1; ++layer)
+  for (int layer = 0; layer < layers; ++layer)
     for (int cj = 0; cj < N - 1; ++cj)
       for (int ci = 0; ci < N - 1; ++ci)
       {
         const int ck = backToFront ? layer : N - 2 - layer;
         bv::GridCellControlPoints(
           dims, ci, cj, ck, 4, 1.0, nullptr, node, ok, ctrl.data(), scratch);
-        BV_CHECK(renderer.RenderCell(ctrl.data(), tf, settings, frame, frame.Bounds(), stats),
+        // The faces' ids: 6 c + f of the lower cell c of the two (the mapper's numbering).
+        const int ijk[3] = { ci, cj, ck };
+        const int64_t stride[3] = { 1, N - 1, (N - 1) * (N - 1) };
+        const int64_t c = ci + stride[1] * cj + stride[2] * ck;
+        int64_t ids[6];
+        for (int f = 0; f < 6; ++f)
+        {
+          const int axis = f / 2;
+          const bool up = (f & 1) != 0;
+          if (up ? ijk[axis] + 1 >= N - 1 : ijk[axis] == 0)
+            ids[f] = bv::CellRenderer::NotShared;
+          else
+            ids[f] = up ? 6 * c + f : 6 * (c - stride[axis]) + (f ^ 1);
+        }
+        BV_CHECK(renderer.RenderCell(ctrl.data(), tf, settings, frame, frame.Bounds(), stats,
+                   faceIds ? ids : nullptr),
           "cell %d %d %d", ci, cj, ck);
       }
 }
@@ -288,34 +303,50 @@ void TestSingleCell()
 } // namespace
 
 // A face shared by two cells is tessellated and scan-converted once: the second cell takes
-// the first one's fragments. The image is the same bit for bit as with every face computed
-// by both of its cells, also when the store is too small and drops faces or keeps none.
+// the first one's fragments, found by its control net or by the id both cells give it. The
+// image is the same bit for bit as with every face computed by both of its cells, also when
+// the store is too small and drops faces or keeps none.
 void TestSharedFaces()
 {
   const bv::TransferFunctionTable tf = Ramp(0.3f, 0.4f);
   auto node = [](int i, int j, int k, int ch)
   { return ch < 3 ? bvtest::SlabNode(i, j, k, ch) : bvtest::SlabNode(i, j, k, 0); };
-  bv::Frame frames[4];
-  long long hits[4] = { 0, 0, 0, 0 };
-  for (int mode = 0; mode < 4; ++mode)
+  constexpr int Modes = 10;
+  bv::Frame frames[Modes];
+  long long hits[Modes] = {}, idHits[Modes] = {}, empty[Modes] = {};
+  for (int mode = 0; mode < Modes; ++mode)
   {
-    SetupTopCamera(frames[mode], 96, false);
+    // 0: nothing shared; 1-3: by net, stores of every size, 3000 and 40 fragments; 4-6 the
+    // same by id; 7-9 an 8-pixel image (faces below MinPixels) with nothing shared, by net,
+    // by id.
+    const bool small = mode >= 7;
+    SetupTopCamera(frames[mode], small ? 8 : 96, false);
     bv::RenderSettings settings;
     settings.UnitDistance = UnitDistance;
-    settings.ShareFaces = mode != 0;
+    settings.ShareFaces = mode != 0 && mode != 7;
     bv::CellRenderer renderer;
-    if (mode >= 2)
-      renderer.Shared.MaxFragments = mode == 2 ? 3000 : 40; // 40: only a few faces fit
-    bv::RenderStatistics stats;
-    RenderSlabCells(renderer, node, tf, settings, frames[mode], stats);
-    hits[mode] = renderer.Shared.Hits;
-  }
-  for (int mode = 1; mode < 4; ++mode)
-  {
-    int differ = 0;
-    for (size_t i = 0; i < frames[0].Color.size(); ++i)
+    const int store = small ? 1 : (mode > 3 ? mode - 3 : mode);
+    if (store >= 2)
     {
-      const bv::Pixel& a = frames[0].Color[i];
+      renderer.Shared.MaxFragments = store == 2 ? 3000 : 40; // 40: only a few faces fit
+      renderer.SharedById.MaxFragments = renderer.Shared.MaxFragments;
+    }
+    bv::RenderStatistics stats;
+    RenderSlabCells(renderer, node, tf, settings, frames[mode], stats, false,
+      (mode > 3 && mode < 7) || mode == 9);
+    hits[mode] = renderer.Shared.Hits;
+    idHits[mode] = renderer.SharedById.Hits;
+    empty[mode] = renderer.EmptyFaces;
+  }
+  for (int mode = 1; mode < Modes; ++mode)
+  {
+    if (mode == 7)
+      continue;
+    const bv::Frame& none = frames[mode < 7 ? 0 : 7];
+    int differ = 0;
+    for (size_t i = 0; i < none.Color.size(); ++i)
+    {
+      const bv::Pixel& a = none.Color[i];
       const bv::Pixel& b = frames[mode].Color[i];
       differ += a.R != b.R || a.G != b.G || a.B != b.B || a.A != b.A;
     }
@@ -325,10 +356,58 @@ void TestSharedFaces()
   // unless its control points' screen box is below SharedFaces::MinPixels (walls seen edge-on
   // from above); smaller stores keep fewer.
   BV_CHECK(hits[0] == 0 && hits[1] > 100 && hits[1] <= 144 && hits[2] > 0 && hits[2] < hits[1] &&
-      hits[3] < hits[2],
+      hits[3] < hits[2] && idHits[0] + idHits[1] + idHits[2] + idHits[3] == 0,
     "faces shared: %lld / %lld / %lld / %lld", hits[0], hits[1], hits[2], hits[3]);
-  std::printf(
-    "shared faces: %lld of 144 (%lld with a store of 3000 fragments)\n", hits[1], hits[2]);
+  // By id every shared face is kept whatever its size, and none by net: the 144 but those
+  // holding no pixel centre (skipped by both cells: counted twice in EmptyFaces; the slab's
+  // boundary faces have none seen from above but its walls).
+  const long long inner = 144 - empty[4] / 2;
+  BV_CHECK(hits[4] + hits[5] + hits[6] == 0 && idHits[4] >= inner && idHits[4] <= 144 &&
+      idHits[5] > 0 && idHits[5] < idHits[4] && idHits[6] < idHits[5],
+    "faces shared by id: %lld / %lld / %lld (%lld faces skipped)", idHits[4], idHits[5], idHits[6],
+    empty[4]);
+  // Small faces: by net only those of MinQuads quads; by id all.
+  const long long smallInner = 144 - empty[9] / 2;
+  BV_CHECK(hits[8] < smallInner && idHits[8] == 0 && hits[9] == 0 && idHits[9] >= smallInner &&
+      idHits[9] <= 144,
+    "small faces shared: %lld by net, %lld by id (%lld faces skipped)", hits[8], idHits[9],
+    empty[9]);
+  std::printf("shared faces: %lld of 144 by net (%lld with a store of 3000 fragments), %lld by "
+              "id (%lld); in an 8-pixel image %lld by net, %lld by id\n",
+    hits[1], hits[2], idHits[4], idHits[5], hits[8], idHits[9]);
+}
+
+// Faces kept by id in one frame and not taken there are not given back in the next (whose
+// camera differs, its image size and rectangle the same): the frame's Serial is in the key.
+void TestSharedFacesAcrossFrames()
+{
+  const bv::TransferFunctionTable tf = Ramp(0.3f, 0.4f);
+  auto node = [](int i, int j, int k, int ch)
+  { return ch < 3 ? bvtest::SlabNode(i, j, k, ch) : bvtest::SlabNode(i, j, k, 0); };
+  bv::RenderSettings settings;
+  settings.UnitDistance = UnitDistance;
+  bv::RenderStatistics stats;
+  bv::CellRenderer reused, fresh;
+  bv::Frame first, second, alone;
+  SetupTopCamera(first, 96, false);
+  // The top layer only: the faces to the layer below stay kept.
+  RenderSlabCells(reused, node, tf, settings, first, stats, false, true, 1);
+  SetupTopCamera(second, 96, false, bvtest::Fovy * 0.9);
+  SetupTopCamera(alone, 96, false, bvtest::Fovy * 0.9);
+  const long long before = reused.SharedById.Hits;
+  RenderSlabCells(reused, node, tf, settings, second, stats, false, true);
+  RenderSlabCells(fresh, node, tf, settings, alone, stats, false, true);
+  int differ = 0;
+  for (size_t i = 0; i < alone.Color.size(); ++i)
+  {
+    const bv::Pixel& a = alone.Color[i];
+    const bv::Pixel& b = second.Color[i];
+    differ += a.R != b.R || a.G != b.G || a.B != b.B || a.A != b.A;
+  }
+  BV_CHECK(differ == 0, "faces kept in the frame before: %d pixels differ", differ);
+  BV_CHECK(reused.SharedById.Hits - before == fresh.SharedById.Hits && fresh.SharedById.Hits > 0,
+    "faces shared in the second frame: %lld, alone %lld", reused.SharedById.Hits - before,
+    fresh.SharedById.Hits);
 }
 
 // Early termination: in a nearly opaque slab, pixels stop taking segments once saturated
@@ -592,6 +671,7 @@ int main()
   TestBoxBounds();
   TestSharedFacesStore();
   TestSharedFaces();
+  TestSharedFacesAcrossFrames();
   TestDeferred();
   TestEarlyTermination();
   TestRasterizerWatertight();
