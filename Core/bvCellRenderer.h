@@ -459,6 +459,10 @@ public:
       while (slots < 2 * faces)
         slots *= 2;
       this->Index.assign(slots, -1);
+      // Reserved (up to the default limits), not yet touched: the rings then grow in place,
+      // without a copy that holds both the old and the new one.
+      this->Ring.reserve(std::min(cap, size_t(1) << 18));
+      this->Entries.reserve(std::min(faces, size_t(1) << 16));
     }
     const long old = this->Lookup(key);
     if (old >= 0)
