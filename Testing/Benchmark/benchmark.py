@@ -8,7 +8,8 @@ Every (scene, contender) runs in its own pvpython process (clean peak-memory fig
 or timeout costs one cell of the table). Per run: first-frame time including all preprocessing
 (tetrahedralization, resampling, control points, sorting), steady-frame time (median of 5
 frames, each after a 1 degree camera turn), peak memory added (VmHWM after minus VmRSS before
-building the pipeline), and this mapper's render statistics. Writes results.json, results.md
+building the pipeline), and this mapper's render statistics (the phase times of its first and
+of its last steady frame). Writes results.json, results.md
 (also printed) and steady_vs_cells.png (log-log) into --out-dir.
 
 The image error of every contender against the reference renderer is measured by
@@ -80,6 +81,11 @@ def worker(scene, contender, size, data_dir, transparent_below=0.0):
     frames = turned_frames(5)
     if ours is not None:
         stats["segments_per_second"] = ours.GetNumberOfSegmentsComposited() / max(frames[-1], 1e-9)
+        # The phases above are the first frame's (its display compiles llvmpipe's shader,
+        # about 50 ms); these the last steady frame's.
+        stats["steady_phases_ms"] = {"setup": ours.GetSetupTime(), "sort": ours.GetSortTime(),
+                                     "composite": ours.GetCompositeTime(),
+                                     "display": ours.GetDisplayTime()}
     result = {"first_s": first, "steady_s": statistics.median(frames),
               "peak_mb": max(0, memory_kb("VmHWM") - rss0) / 1024.0,
               "cells": grid.GetNumberOfCells(), "stats": stats}
