@@ -399,7 +399,7 @@ public:
   /// Faces kept at most, also in a ring: by default 16 k by control net (their entries
   /// 4 MB), 64 k by id (5 MB; the faces between the cells rendered and those to come, about
   /// three per cell of a grid's cross-section, stay kept on a 128^3 grid).
-  size_t MaxFaces = sizeof(KeyT) <= sizeof(FaceIdKey) ? size_t(1) << 16 : size_t(1) << 14;
+  size_t MaxFaces = std::is_same<KeyT, FaceIdKey>::value ? size_t(1) << 16 : size_t(1) << 14;
   /// Faces given back to their second cell.
   long long Hits = 0;
   /// Faces whose control points' screen box is smaller (pixels) are not kept: computing them
@@ -587,7 +587,9 @@ public:
    * within the frame (the caller guarantees that both pass the same face control net), so a
    * face is kept and found by its id (SharedById) whatever its size, without its canonical net;
    * NotShared for a face on the boundary (no second cell: not kept), UnknownFace to key it by
-   * its net (SharedFaces).
+   * its net (SharedFaces). Faces kept by id are told apart across frames by the frame's Serial
+   * only: set a frame up (Frame::Setup) for each new camera or new cells, or Reset SharedById
+   * (a Frame never set up, Serial 0, has its ids ignored).
    */
   bool RenderCell(const double* ctrl, const TransferFunctionTable& tf,
     const RenderSettings& settings, Frame& frame, const PixelRect& rect, RenderStatistics& stats,
@@ -769,8 +771,9 @@ public:
       const double faceRange = settings.AdaptiveSteps ? range : -1.0;
       const int n = face / 2, index = (face % 2) * 3;
       // The oriented face (n, index) is the cell's face of axis axes[n], reversed by flip[n].
-      const int64_t id =
-        faceIds ? faceIds[2 * axes[n] + ((flip[n] ? 3 - index : index) == 3 ? 1 : 0)] : UnknownFace;
+      const int64_t id = faceIds && frame.Serial != 0
+        ? faceIds[2 * axes[n] + ((flip[n] ? 3 - index : index) == 3 ? 1 : 0)]
+        : UnknownFace;
       if (settings.Opacity == OpacityMode::PerLayer)
         this->RenderFace(frame, oc, n, index, scale, maxSteps, allInFront, faceRange, box, shareIn,
           id, faceFragment(std::true_type{}));
@@ -1490,11 +1493,12 @@ private:
     }
     std::vector<FaceFragment>* keep =
       byId ? &this->SharedById.Begin() : (byNet ? &this->Shared.Begin() : nullptr);
+    const size_t keepMax = byId ? this->SharedById.MaxFragments : this->Shared.MaxFragments;
     auto raster = [&](int x, int y, float d, float s, float wp)
     {
       if (keep)
       {
-        if (keep->size() < this->Shared.MaxFragments)
+        if (keep->size() < keepMax)
           keep->push_back(SharedFaces::Fragment{ x, y, d, s });
         else
         {

@@ -315,9 +315,9 @@ public:
   }
 
   /// The ids of cell c's six faces for the renderer (bv::CellRenderer::RenderCell): 6 m + g
-  /// for the face g of the lower-numbered cell m of the two sharing it in its block; NotShared
-  /// where it has no neighbour; UnknownFace (keyed by its control net) for faces joined across
-  /// blocks or seams and where two faces join the same pair of unstructured cells.
+  /// for the face g of the lower-numbered cell m of the two sharing it in a structured block;
+  /// NotShared where it has no neighbour; UnknownFace (keyed by its control net) for faces
+  /// joined across blocks or seams and between unstructured cells.
   void FaceIds(int64_t c, int64_t ids[6]) const
   {
     const vtkBezierVolumeBlock& b = this->BlockOf(c);
@@ -345,29 +345,11 @@ public:
       }
       return;
     }
+    // Unstructured neighbours are paired by their four corners only: a linear hexahedron next
+    // to a Bezier one, or Bezier cells not sharing their inner face points, have different face
+    // nets there. Those faces are keyed by their nets.
     for (int f = 0; f < 6; ++f)
-    {
-      const int64_t m = b.Neighbour(local, f);
-      if (m < 0)
-      {
-        ids[f] = outside(f);
-        continue;
-      }
-      int back = -1, toward = 0, from = 0;
-      for (int g = 0; g < 6; ++g)
-      {
-        toward += b.Neighbour(local, g) == m ? 1 : 0;
-        if (b.Neighbour(m, g) == local)
-        {
-          back = g;
-          ++from;
-        }
-      }
-      if (toward != 1 || from != 1)
-        ids[f] = bv::CellRenderer::UnknownFace;
-      else
-        ids[f] = local < m ? 6 * c + f : 6 * (m + b.Offset) + back;
-    }
+      ids[f] = b.Neighbour(local, f) < 0 ? outside(f) : bv::CellRenderer::UnknownFace;
   }
 
   /// 64 control points (x, y, z, scalar) of cell c. False when the cell is skipped.

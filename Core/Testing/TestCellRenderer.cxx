@@ -366,15 +366,56 @@ void TestSharedFaces()
       idHits[5] > 0 && idHits[5] < idHits[4] && idHits[6] < idHits[5],
     "faces shared by id: %lld / %lld / %lld (%lld faces skipped)", idHits[4], idHits[5], idHits[6],
     empty[4]);
-  // Small faces: by net only those of MinQuads quads; by id all.
+  // Small faces: by net only those of MinQuads quads; by id all (a lower bound: a skipped
+  // boundary face counts once in EmptyFaces, an inner one twice).
   const long long smallInner = 144 - empty[9] / 2;
-  BV_CHECK(hits[8] < smallInner && idHits[8] == 0 && hits[9] == 0 && idHits[9] >= smallInner &&
-      idHits[9] <= 144,
+  BV_CHECK(hits[8] > 0 && hits[8] < smallInner && idHits[8] == 0 && hits[9] == 0 &&
+      idHits[9] >= smallInner && idHits[9] <= 144,
     "small faces shared: %lld by net, %lld by id (%lld faces skipped)", hits[8], idHits[9],
     empty[9]);
   std::printf("shared faces: %lld of 144 by net (%lld with a store of 3000 fragments), %lld by "
               "id (%lld); in an 8-pixel image %lld by net, %lld by id\n",
     hits[1], hits[2], idHits[4], idHits[5], hits[8], idHits[9]);
+}
+
+// The ids name a cell's faces in its own parametric axes, which the renderer turns per view
+// (the axis most along the ray becomes its sheet axis): seen from two sides and obliquely,
+// faces shared by id give the unshared image bit for bit.
+void TestSharedFacesOriented()
+{
+  const bv::TransferFunctionTable tf = Ramp(0.3f, 0.4f);
+  auto node = [](int i, int j, int k, int ch)
+  { return ch < 3 ? bvtest::SlabNode(i, j, k, ch) : bvtest::SlabNode(i, j, k, 0); };
+  const glm::dvec3 centre(0.5, 0.5, 0.4);
+  const glm::dvec3 eyes[3] = { { 3.5, 0.5, 0.4 }, { 0.5, -2.5, 0.6 }, { 2.6, -1.9, 2.2 } };
+  for (int e = 0; e < 3; ++e)
+  {
+    const glm::dmat4 view = glm::lookAt(eyes[e], centre, glm::dvec3(0, 0, 1));
+    const glm::dmat4 proj = glm::perspective(glm::radians(30.0), 1.0, 0.5, 10.0);
+    bv::Frame frames[2];
+    long long idHits = 0;
+    for (int mode = 0; mode < 2; ++mode)
+    {
+      frames[mode].Setup(80, 80, view, proj);
+      bv::RenderSettings settings;
+      settings.UnitDistance = UnitDistance;
+      settings.ShareFaces = mode == 1;
+      bv::CellRenderer renderer;
+      bv::RenderStatistics stats;
+      RenderSlabCells(renderer, node, tf, settings, frames[mode], stats, false, mode == 1);
+      if (mode == 1)
+        idHits = renderer.SharedById.Hits;
+    }
+    int differ = 0;
+    for (size_t i = 0; i < frames[0].Color.size(); ++i)
+    {
+      const bv::Pixel& a = frames[0].Color[i];
+      const bv::Pixel& b = frames[1].Color[i];
+      differ += a.R != b.R || a.G != b.G || a.B != b.B || a.A != b.A;
+    }
+    BV_CHECK(differ == 0 && idHits > 72,
+      "view %d: faces shared by id: %d pixels differ (%lld faces)", e, differ, idHits);
+  }
 }
 
 // Faces kept by id in one frame and not taken there are not given back in the next (whose
@@ -672,6 +713,7 @@ int main()
   TestSharedFacesStore();
   TestSharedFaces();
   TestSharedFacesAcrossFrames();
+  TestSharedFacesOriented();
   TestDeferred();
   TestEarlyTermination();
   TestRasterizerWatertight();
