@@ -142,6 +142,9 @@ struct vtkBezierVolumeBlock
   std::vector<vtkIdType> CellIds;
   std::vector<std::array<uint8_t, 3>> Degrees;
   std::vector<vtkIdType> Neighbours; // 6 per renderable cell
+  // Per face of a renderable cell: the neighbour's face meeting it when the two share all of
+  // the face's points (the same face net), else -1.
+  std::vector<int8_t> FaceBack;
   std::vector<double> PointScalars;
 
   vtkIdType NumberOfCells() const
@@ -155,7 +158,7 @@ struct vtkBezierVolumeBlock
   {
     return this->Nodes.GetMemorySize() + this->CellIds.capacity() * sizeof(vtkIdType) +
       this->Degrees.capacity() * 3 + this->Neighbours.capacity() * sizeof(vtkIdType) +
-      this->PointScalars.capacity() * sizeof(double);
+      this->FaceBack.capacity() + this->PointScalars.capacity() * sizeof(double);
   }
 
   /// The neighbour of (local) cell c through face f (0 -i, 1 +i, 2 -j, 3 +j, 4 -k, 5 +k for
@@ -315,9 +318,10 @@ public:
   }
 
   /// The ids of cell c's six faces for the renderer (bv::CellRenderer::RenderCell): 6 m + g
-  /// for the face g of the lower-numbered cell m of the two sharing it in a structured block;
-  /// NotShared where it has no neighbour; UnknownFace (keyed by its control net) for faces
-  /// joined across blocks or seams and between unstructured cells.
+  /// for the face g of the lower-numbered cell m of the two sharing it in its block (between
+  /// unstructured cells, when both share all of its points); NotShared where it has no
+  /// neighbour; UnknownFace (keyed by its control net) otherwise (faces joined across blocks or
+  /// seams, unstructured cells paired by their corners only).
   void FaceIds(int64_t c, int64_t ids[6]) const
   {
     const vtkBezierVolumeBlock& b = this->BlockOf(c);
@@ -345,11 +349,20 @@ public:
       }
       return;
     }
-    // Unstructured neighbours are paired by their four corners only: a linear hexahedron next
-    // to a Bezier one, or Bezier cells not sharing their inner face points, have different face
-    // nets there. Those faces are keyed by their nets.
+    // Unstructured neighbours are paired by their four corners; those sharing all of the face's
+    // points have the same face net (FaceBack), the others (a linear hexahedron next to a
+    // Bezier one, Bezier cells not sharing their inner face points) are keyed by their nets.
     for (int f = 0; f < 6; ++f)
-      ids[f] = b.Neighbour(local, f) < 0 ? outside(f) : bv::CellRenderer::UnknownFace;
+    {
+      const int64_t m = b.Neighbour(local, f);
+      const int g = m < 0 ? -1 : b.FaceBack[static_cast<size_t>(6 * local + f)];
+      if (m < 0)
+        ids[f] = outside(f);
+      else if (g < 0)
+        ids[f] = bv::CellRenderer::UnknownFace;
+      else
+        ids[f] = local < m ? 6 * c + f : 6 * (m + b.Offset) + g;
+    }
   }
 
   /// 64 control points (x, y, z, scalar) of cell c. False when the cell is skipped.
@@ -756,8 +769,32 @@ bool vtkBezierVolumeBlock::Prepare(
   // Face adjacency through the corner points.
   const vtkIdType n = static_cast<vtkIdType>(this->CellIds.size());
   this->Neighbours.assign(static_cast<size_t>(6 * n), -1);
+  this->FaceBack.assign(static_cast<size_t>(6 * n), -1);
   std::unordered_map<FaceKey, vtkIdType, FaceKeyHash> open;
   open.reserve(static_cast<size_t>(3 * n));
+  // The sorted ids of all points of face f of cell c (its corners, edges and inside).
+  auto facePoints = [&](vtkIdType c, int f, std::vector<vtkIdType>& out)
+  {
+    const vtkIdType* cp = nullptr;
+    vtkIdType count = 0;
+    ug->GetCellPoints(this->CellIds[c], count, cp);
+    const std::array<uint8_t, 3>& d = this->Degrees[c];
+    const int order[3] = { d[0], d[1], d[2] };
+    const int axis = f / 2, a = (axis + 1) % 3, b = (axis + 2) % 3;
+    out.clear();
+    for (int v = 0; v <= d[b]; ++v)
+      for (int u = 0; u <= d[a]; ++u)
+      {
+        int ijk[3];
+        ijk[axis] = (f & 1) ? d[axis] : 0;
+        ijk[a] = u;
+        ijk[b] = v;
+        out.push_back(
+          cp[vtkHigherOrderHexahedron::PointIndexFromIJK(ijk[0], ijk[1], ijk[2], order)]);
+      }
+    std::sort(out.begin(), out.end());
+  };
+  std::vector<vtkIdType> mine, theirs;
   for (vtkIdType c = 0; c < n; ++c)
   {
     const vtkIdType* pts = nullptr;
@@ -780,6 +817,13 @@ bool vtkBezierVolumeBlock::Prepare(
         this->Neighbours[6 * c + f] = other / 6;
         this->Neighbours[other] = c;
         open.erase(it);
+        facePoints(c, f, mine);
+        facePoints(other / 6, static_cast<int>(other % 6), theirs);
+        if (mine == theirs)
+        {
+          this->FaceBack[6 * c + f] = static_cast<int8_t>(other % 6);
+          this->FaceBack[other] = static_cast<int8_t>(f);
+        }
       }
     }
   }
