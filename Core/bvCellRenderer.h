@@ -273,6 +273,35 @@ struct FaceFragment
 };
 
 /**
+ * What, besides the face itself, decides its step counts and fragments in both keys below: the
+ * cell's step cap, whether it lies in front of the near plane, its flatness range (< 0 without),
+ * the step scale and the rectangle.
+ */
+struct FaceContext
+{
+  int Steps[2]; // the step cap, in front of the near plane (1 or 0)
+  int Rect[4];
+  double Tolerance[2]; // the flatness range and the step scale
+  void Set(bool allInFront, int maxSteps, double range, double scale, const PixelRect& r)
+  {
+    this->Steps[0] = maxSteps;
+    this->Steps[1] = allInFront ? 1 : 0;
+    this->Rect[0] = r.X0;
+    this->Rect[1] = r.Y0;
+    this->Rect[2] = r.X1;
+    this->Rect[3] = r.Y1;
+    this->Tolerance[0] = range;
+    this->Tolerance[1] = scale;
+  }
+  bool operator==(const FaceContext& o) const
+  {
+    return std::memcmp(this->Steps, o.Steps, sizeof(this->Steps)) == 0 &&
+      std::memcmp(this->Rect, o.Rect, sizeof(this->Rect)) == 0 &&
+      std::memcmp(this->Tolerance, o.Tolerance, sizeof(this->Tolerance)) == 0;
+  }
+};
+
+/**
  * A face identified by its canonical control net (clip x, y, w, depth, data; its corners
  * exactly, the other 12 points by a 64-bit hash) and what decides its step counts with it, the
  * rectangle and the image, which together determine its fragments exactly.
@@ -281,9 +310,7 @@ struct FaceNetKey
 {
   double Corners[4][5];
   uint64_t NetHash = 0; // the other 12 control points
-  int Steps[2];         // the step cap, in front of the near plane (1 or 0)
-  double Tolerance[2];  // the flatness range (< 0 without) and the step scale
-  int Rect[4];
+  FaceContext Context;
   int Size[2];
   double Near = 0.0; // the near plane decides which vertices are valid
   uint64_t Hash = 0;
@@ -312,14 +339,7 @@ struct FaceNetKey
         h = (h ^ w) * 0xff51afd7ed558ccdull;
       }
     this->NetHash = h ^ (h >> 32);
-    this->Steps[0] = maxSteps;
-    this->Steps[1] = allInFront ? 1 : 0;
-    this->Tolerance[0] = range;
-    this->Tolerance[1] = scale;
-    this->Rect[0] = r.X0;
-    this->Rect[1] = r.Y0;
-    this->Rect[2] = r.X1;
-    this->Rect[3] = r.Y1;
+    this->Context.Set(allInFront, maxSteps, range, scale, r);
     this->Size[0] = frame.Width;
     this->Size[1] = frame.Height;
     this->Near = frame.NearDepth;
@@ -331,10 +351,7 @@ struct FaceNetKey
   {
     return this->NetHash == o.NetHash &&
       std::memcmp(this->Corners, o.Corners, sizeof(this->Corners)) == 0 &&
-      std::memcmp(this->Steps, o.Steps, sizeof(this->Steps)) == 0 &&
-      std::memcmp(this->Tolerance, o.Tolerance, sizeof(this->Tolerance)) == 0 &&
-      std::memcmp(this->Rect, o.Rect, sizeof(this->Rect)) == 0 &&
-      std::memcmp(this->Size, o.Size, sizeof(this->Size)) == 0 &&
+      this->Context == o.Context && std::memcmp(this->Size, o.Size, sizeof(this->Size)) == 0 &&
       std::memcmp(&this->Near, &o.Near, sizeof(this->Near)) == 0;
   }
 };
@@ -350,32 +367,20 @@ struct FaceIdKey
 {
   int64_t Id = -1;
   uint64_t Serial = 0;
-  int Steps[2];
-  int Rect[4];
-  double Tolerance[2];
+  FaceContext Context;
   uint64_t Hash = 0;
   void Set(int64_t id, bool allInFront, int maxSteps, double range, double scale,
     const PixelRect& r, const Frame& frame)
   {
     this->Id = id;
     this->Serial = frame.Serial;
-    this->Steps[0] = maxSteps;
-    this->Steps[1] = allInFront ? 1 : 0;
-    this->Rect[0] = r.X0;
-    this->Rect[1] = r.Y0;
-    this->Rect[2] = r.X1;
-    this->Rect[3] = r.Y1;
-    this->Tolerance[0] = range;
-    this->Tolerance[1] = scale;
+    this->Context.Set(allInFront, maxSteps, range, scale, r);
     uint64_t h = (static_cast<uint64_t>(id) ^ (this->Serial << 40)) * 0x9e3779b97f4a7c15ull;
     this->Hash = h ^ (h >> 32);
   }
   bool operator==(const FaceIdKey& o) const
   {
-    return this->Id == o.Id && this->Serial == o.Serial &&
-      std::memcmp(this->Steps, o.Steps, sizeof(this->Steps)) == 0 &&
-      std::memcmp(this->Rect, o.Rect, sizeof(this->Rect)) == 0 &&
-      std::memcmp(this->Tolerance, o.Tolerance, sizeof(this->Tolerance)) == 0;
+    return this->Id == o.Id && this->Serial == o.Serial && this->Context == o.Context;
   }
 };
 
