@@ -1241,6 +1241,14 @@ private:
   static constexpr double FacePixelTolerance = 0.05;
   /// ... within this fraction of the transfer function's range of its data, ...
   static constexpr double DataTolerance = 1.0 / 2048.0;
+  /// The cell's sheets and their u, v steps keep their data within this larger fraction: a
+  /// segment's data error shifts its colour and opacity, a face's its entry or exit too (the
+  /// faces keep DataTolerance). Measured at 512^2 against the reference, Step Scale 1, from
+  /// 1/2048: torus / warped 16^3 / blunt fin / combustor Tricubic 67.3 / 64.6 / 71.0 / 64.7 ->
+  /// 66.3 / 63.1 / 69.1 / 63.5 dB, largest errors the same; one steady frame -8% / -25%
+  /// instructions on the blunt fin / combustor (1/512 for the faces too cost the robustness
+  /// test's twisted ring 51.4 -> 47.6 dB; u and v at 1/2048 kept half the gain).
+  static constexpr double SheetDataTolerance = 1.0 / 512.0;
   /// ... and a step's clip w varies by at most this fraction (screen-linear interpolation).
   static constexpr double PerspectiveTolerance = 0.05;
   /// Sheets at least this fraction of one per pixel of the w control polygons: the rays'
@@ -1256,11 +1264,11 @@ private:
    * deviates at most h^2 max|f''| / 8 and |f''| <= 6 M); wRatio is the largest over the
    * smallest clip w of the control points (perspective).
    */
-  static double Flatness(
-    double curv, double dcurv, double wRatio, double range, double pixels = PixelTolerance)
+  static double Flatness(double curv, double dcurv, double wRatio, double range,
+    double pixels = PixelTolerance, double data = SheetDataTolerance)
   {
     const double geometry = std::sqrt(0.75 * curv / pixels);
-    const double data = range > 0.0 ? std::sqrt(0.75 * dcurv / (DataTolerance * range)) : 0.0;
+    data = range > 0.0 ? std::sqrt(0.75 * dcurv / (data * range)) : 0.0;
     const double perspective = (wRatio - 1.0) / PerspectiveTolerance;
     return std::max({ geometry, data, perspective });
   }
@@ -1475,8 +1483,9 @@ private:
         }
       for (int dir = 0; dir < 2; ++dir)
         fn[dir] = std::min(fn[dir],
-          StepCount(
-            scale * Flatness(std::sqrt(curv[dir]), dcurv[dir], w1 / w0, range, FacePixelTolerance),
+          StepCount(scale *
+              Flatness(std::sqrt(curv[dir]), dcurv[dir], w1 / w0, range, FacePixelTolerance,
+                DataTolerance),
             StepCap(len[dir], diag, maxSteps), true));
       const int edgeMax = *std::max_element(edgeSteps, edgeSteps + 4);
       // A flat face whose edges are single chords is one quad between its corners; otherwise
@@ -1573,8 +1582,9 @@ private:
     const double w0 = std::min(std::min(pts[0][2], pts[3][2]), std::min(pts[1][2], pts[2][2]));
     const double w1 = std::max(std::max(pts[0][2], pts[3][2]), std::max(pts[1][2], pts[2][2]));
     return StepCount(
-      std::min(
-        len * scale, scale * Flatness(std::sqrt(curv), dcurv, w1 / w0, range, FacePixelTolerance)),
+      std::min(len * scale,
+        scale *
+          Flatness(std::sqrt(curv), dcurv, w1 / w0, range, FacePixelTolerance, DataTolerance)),
       StepCap(len, diag, maxSteps), true);
   }
 
