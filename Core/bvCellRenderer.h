@@ -211,6 +211,7 @@ struct Frame
 {
   int Width = 0, Height = 0;
   glm::dmat4 WorldToView{ 1.0 }, ViewToClip{ 1.0 };
+  glm::dmat4 WorldToClip{ 1.0 }; ///< ViewToClip * WorldToView (Setup)
   bool Parallel = false;
   double NearDepth = 0.0; ///< view depth of the near plane
   std::vector<Pixel> Color;
@@ -228,6 +229,7 @@ struct Frame
     this->Height = std::max(height, 0);
     this->WorldToView = worldToView;
     this->ViewToClip = viewToClip;
+    this->WorldToClip = viewToClip * worldToView;
     // glm is column-major: the clip w row is (P[0][3], P[1][3], P[2][3], P[3][3]).
     this->Parallel = viewToClip[0][3] == 0.0 && viewToClip[1][3] == 0.0 &&
       viewToClip[2][3] == 0.0 && viewToClip[3][3] != 0.0;
@@ -608,11 +610,10 @@ public:
     }
     // 1-2. Control points to clip space and view depth; screen bounds.
     double cp[64 * NC];
-    glm::dvec3 viewPos[64];
     bool allInFront = true;
     double minDepth = 0.0;
     PixelRect box;
-    if (!Transform(ctrl, frame, clip, cp, viewPos, box, minDepth, allInFront))
+    if (!Transform(ctrl, frame, clip, cp, box, minDepth, allInFront))
     {
       ++stats.Invalid;
       return false;
@@ -626,7 +627,7 @@ public:
 
     // 3. Orientation: w is the axis most along the view ray, sheet 0 nearest the viewer.
     bool away = true;
-    const int w = SheetAxis(viewPos, frame.Parallel, away);
+    const int w = SheetAxis(ctrl, frame, away);
     const int u = w == 0 ? 1 : 0;
     const int v = 3 - u - w;
     const int axes[3] = { u, v, w };
@@ -963,20 +964,29 @@ public:
   }
 
   /**
-   * The sheet axis of a cell from its 64 control points in view coordinates: the parametric
-   * axis most along the view ray through the cell's centre (the mean control point; -z in
-   * parallel projection). away is true when that axis runs from the viewer away.
+   * The sheet axis of a cell from its 64 control points (RenderCell's ctrl, world
+   * coordinates): the parametric axis most along the view ray through the cell's centre (the
+   * mean control point; -z in parallel projection). away is true when that axis runs from the
+   * viewer away. The mean and the edge sums are taken in world coordinates and then moved to
+   * view coordinates (the map is affine): four transforms instead of 64.
    */
-  static int SheetAxis(const glm::dvec3* viewPos, bool parallel, bool& away)
+  static int SheetAxis(const double* ctrl, const Frame& frame, bool& away)
   {
-    glm::dvec3 centre(0.0);
+    glm::dvec3 world[64];
+    glm::dvec3 sum(0.0);
     for (int i = 0; i < 64; ++i)
-      centre += viewPos[i];
-    centre /= 64.0;
+    {
+      world[i] = glm::dvec3(ctrl[4 * i], ctrl[4 * i + 1], ctrl[4 * i + 2]);
+      sum += world[i];
+    }
+    const glm::dvec3 centre(frame.WorldToView * glm::dvec4(sum / 64.0, 1.0));
     const glm::dvec3 ray =
-      parallel || glm::length(centre) == 0.0 ? glm::dvec3(0, 0, -1) : glm::normalize(centre);
+      frame.Parallel || glm::length(centre) == 0.0 ? glm::dvec3(0, 0, -1) : glm::normalize(centre);
     glm::dvec3 edge[3];
-    EdgeSums(viewPos, edge);
+    EdgeSums(world, edge);
+    const glm::dmat3 linear(frame.WorldToView);
+    for (int axis = 0; axis < 3; ++axis)
+      edge[axis] = linear * edge[axis];
     double along[3];
     for (int axis = 0; axis < 3; ++axis)
     {
@@ -1000,9 +1010,8 @@ public:
     const double* ctrl, const Frame& frame, const PixelRect& rect, PixelRect& box, double& minDepth)
   {
     double cp[64 * NC];
-    glm::dvec3 viewPos[64];
     bool allInFront = true;
-    return Transform(ctrl, frame, rect, cp, viewPos, box, minDepth, allInFront);
+    return Transform(ctrl, frame, rect, cp, box, minDepth, allInFront);
   }
 
   /**
@@ -1018,19 +1027,19 @@ public:
     minDepth = std::numeric_limits<double>::infinity();
     double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
     bool allInFront = true;
+    const Projector proj(frame);
     for (int corner = 0; corner < 8; ++corner)
     {
-      const glm::dvec4 p((corner & 1) ? hi[0] : lo[0], (corner & 2) ? hi[1] : lo[1],
-        (corner & 4) ? hi[2] : lo[2], 1.0);
-      const glm::dvec4 v = frame.WorldToView * p;
-      const glm::dvec4 c = frame.ViewToClip * v;
-      minDepth = std::min(minDepth, -v.z);
-      if (!(c.w > 0.0) || -v.z < frame.NearDepth)
+      double c[4];
+      proj.Apply((corner & 1) ? hi[0] : lo[0], (corner & 2) ? hi[1] : lo[1],
+        (corner & 4) ? hi[2] : lo[2], c);
+      minDepth = std::min(minDepth, c[3]);
+      if (!(c[2] > 0.0) || c[3] < frame.NearDepth)
       {
         allInFront = false;
         continue;
       }
-      const double sx = frame.ScreenX(c.x, c.w), sy = frame.ScreenY(c.y, c.w);
+      const double sx = frame.ScreenX(c[0], c[2]), sy = frame.ScreenY(c[1], c[2]);
       x0 = std::min(x0, sx);
       x1 = std::max(x1, sx);
       y0 = std::min(y0, sy);
@@ -1066,11 +1075,39 @@ private:
       .Intersect(rect);
   }
 
+  /**
+   * World to clip x, y, w and view depth (-z) in one affine map (Frame::WorldToClip's rows x,
+   * y, w and WorldToView's row z), its coefficients copied out of the frame so that the
+   * compiler keeps them in registers while the results are stored.
+   */
+  struct Projector
+  {
+    double M[4][4]; // output row r = M[r][0] x + M[r][1] y + M[r][2] z + M[r][3]
+    explicit Projector(const Frame& frame)
+    {
+      for (int c = 0; c < 4; ++c)
+      {
+        this->M[0][c] = frame.WorldToClip[c][0];
+        this->M[1][c] = frame.WorldToClip[c][1];
+        this->M[2][c] = frame.WorldToClip[c][3];
+        this->M[3][c] = -frame.WorldToView[c][2];
+      }
+    }
+    void Apply(double x, double y, double z, double out[4]) const
+    {
+      for (int r = 0; r < 4; ++r)
+        out[r] = this->M[r][0] * x + this->M[r][1] * y + this->M[r][2] * z + this->M[r][3];
+    }
+  };
+
   static bool Transform(const double* ctrl, const Frame& frame, const PixelRect& clip, double* cp,
-    glm::dvec3* viewPos, PixelRect& box, double& minDepth, bool& allInFront)
+    PixelRect& box, double& minDepth, bool& allInFront)
   {
     allInFront = true;
     minDepth = std::numeric_limits<double>::infinity();
+    const Projector proj(frame);
+    const double nearDepth = frame.NearDepth;
+    double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
     for (int i = 0; i < 64; ++i)
     {
       const double* p = ctrl + 4 * i;
@@ -1079,38 +1116,33 @@ private:
       {
         return false;
       }
-      const glm::dvec4 v = frame.WorldToView * glm::dvec4(p[0], p[1], p[2], 1.0);
-      const glm::dvec4 c = frame.ViewToClip * v;
-      viewPos[i] = glm::dvec3(v);
+      double c[4];
+      proj.Apply(p[0], p[1], p[2], c);
       double* o = cp + NC * i;
-      o[0] = c.x;
-      o[1] = c.y;
-      o[2] = c.w;
-      o[3] = -v.z;
+      o[0] = c[0];
+      o[1] = c[1];
+      o[2] = c[2];
+      o[3] = c[3];
       o[4] = p[3];
       o[5] = 0.0; // set after orientation
-      o[6] = c.w > 0.0 ? frame.ScreenX(c.x, c.w) : 0.0;
-      o[7] = c.w > 0.0 ? frame.ScreenY(c.y, c.w) : 0.0;
-      minDepth = std::min(minDepth, -v.z);
-      if (!(c.w > 0.0) || -v.z < frame.NearDepth)
+      // Frame::ScreenX / ScreenY, the same arithmetic.
+      const bool front = c[2] > 0.0;
+      const double sx = front ? (c[0] / c[2] * 0.5 + 0.5) * frame.Width : 0.0;
+      const double sy = front ? (c[1] / c[2] * 0.5 + 0.5) * frame.Height : 0.0;
+      o[6] = sx;
+      o[7] = sy;
+      x0 = std::min(x0, sx);
+      x1 = std::max(x1, sx);
+      y0 = std::min(y0, sy);
+      y1 = std::max(y1, sy);
+      minDepth = std::min(minDepth, c[3]);
+      if (!front || c[3] < nearDepth)
         allInFront = false;
     }
-    box = clip;
-    if (allInFront)
-    {
-      double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
-      for (int i = 0; i < 64; ++i)
-      {
-        const double sx = cp[NC * i + 6];
-        const double sy = cp[NC * i + 7];
-        x0 = std::min(x0, sx);
-        x1 = std::max(x1, sx);
-        y0 = std::min(y0, sy);
-        y1 = std::max(y1, sy);
-      }
-      // A cell holding no pixel centre has nothing to composite (an empty box: culled).
-      box = NoCentre(x0, y0, x1, y1, clip) ? PixelRect{} : PixelBounds(x0, y0, x1, y1, clip);
-    }
+    // A cell holding no pixel centre has nothing to composite (an empty box: culled).
+    box = !allInFront                  ? clip
+      : NoCentre(x0, y0, x1, y1, clip) ? PixelRect{}
+                                       : PixelBounds(x0, y0, x1, y1, clip);
     return true;
   }
 

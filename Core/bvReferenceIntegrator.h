@@ -109,8 +109,7 @@ struct ReferenceCell
       this->Hi = glm::max(this->Hi, view[i]);
     }
     bool away = true;
-    this->SheetAxis =
-      sheetAxis >= 0 ? sheetAxis : CellRenderer::SheetAxis(view, frame.Parallel, away);
+    this->SheetAxis = sheetAxis >= 0 ? sheetAxis : CellRenderer::SheetAxis(ctrl, frame, away);
     this->AxisScale = axisScale;
     this->Scale = std::max(glm::length(this->Hi - this->Lo), 1e-300);
     glm::dvec3 edge[3];
@@ -175,7 +174,7 @@ inline bool SplitReferenceCell(const double* ctrl, const Frame& frame,
     view[i] = glm::dvec3(
       frame.WorldToView * glm::dvec4(ctrl[4 * i], ctrl[4 * i + 1], ctrl[4 * i + 2], 1.0));
   bool away = true;
-  const int axis = CellRenderer::SheetAxis(view, frame.Parallel, away);
+  const int axis = CellRenderer::SheetAxis(ctrl, frame, away);
   struct Piece
   {
     std::array<double, 256> C;
