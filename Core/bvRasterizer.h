@@ -136,9 +136,11 @@ inline void RasterizeTriangle(const RasterVertex& a, const RasterVertex& b0, con
                dw1 = b->W - w0, dw2 = c->W - w0;
   const int64_t px0 = x0 * SubPixelScale + SubPixelScale / 2;
   const int64_t py0 = y0 * SubPixelScale + SubPixelScale / 2;
-  int64_t r0 = detail::Edge(*b, *c, px0, py0);
-  int64_t r1 = detail::Edge(*c, a, px0, py0);
-  int64_t r2 = detail::Edge(a, *b, px0, py0);
+  // The functions less their biases: a centre is owned where all three are >= 0, that is
+  // where their bitwise or is (one sign test instead of three compares).
+  int64_t r0 = detail::Edge(*b, *c, px0, py0) - bias0;
+  int64_t r1 = detail::Edge(*c, a, px0, py0) - bias1;
+  int64_t r2 = detail::Edge(a, *b, px0, py0) - bias2;
   for (int64_t y = y0; y <= y1; ++y, r0 += dy0, r1 += dy1, r2 += dy2)
   {
     int64_t e0 = r0, e1 = r1, e2 = r2;
@@ -146,7 +148,7 @@ inline void RasterizeTriangle(const RasterVertex& a, const RasterVertex& b0, con
     bool inside = false;
     for (int64_t x = x0; x <= x1; ++x, e0 += dx0, e1 += dx1, e2 += dx2)
     {
-      if (!(e0 >= bias0 && e1 >= bias1 && e2 >= bias2))
+      if ((e0 | e1 | e2) < 0)
       {
         if (inside)
           break;
@@ -154,7 +156,8 @@ inline void RasterizeTriangle(const RasterVertex& a, const RasterVertex& b0, con
       else
       {
         inside = true;
-        const double l1 = e1 * inv, l2 = e2 * inv;
+        const double l1 = static_cast<double>(e1 + bias1) * inv,
+                     l2 = static_cast<double>(e2 + bias2) * inv;
         fragment(static_cast<int>(x), static_cast<int>(y),
           static_cast<float>(d0 + l1 * dd1 + l2 * dd2),
           static_cast<float>(v0 + l1 * dv1 + l2 * dv2),
