@@ -257,6 +257,39 @@ bool vtkBezierVolumeGridNodes::CellControlPoints(int ci, int cj, int ck, double 
   const uint8_t* limitChannel, double* out, std::vector<double>& scratch) const
 {
   const int nc = this->NumberOfChannels;
+  const int* dims = this->Dimensions;
+  if (ci >= 1 && cj >= 1 && ck >= 1 && ci + 2 < dims[0] && cj + 2 < dims[1] && ck + 2 < dims[2])
+  {
+    // A cell whose 4 x 4 x 4 window lies inside the grid (nearly all): the nodes by their ids
+    // from the window's first one, without the bounds tests of the general path (the same
+    // values and validity, so the same control points).
+    const vtkIdType sj = dims[0], sk = static_cast<vtkIdType>(dims[0]) * dims[1];
+    const vtkIdType first = this->NodeId(ci - 1, cj - 1, ck - 1);
+    for (int c = 1; c <= 2; ++c)
+      for (int b = 1; b <= 2; ++b)
+        for (int a = 1; a <= 2; ++a)
+          if (!this->NodeValid[first + a + sj * b + sk * c])
+            return false;
+    scratch.resize(64 * static_cast<size_t>(nc));
+    uint8_t valid[64];
+    for (int c = 0; c < 4; ++c)
+      for (int b = 0; b < 4; ++b)
+      {
+        const vtkIdType row = first + sj * b + sk * c;
+        for (int a = 0; a < 4; ++a)
+        {
+          const int w = a + 4 * b + 16 * c;
+          double* node = &scratch[static_cast<size_t>(w) * nc];
+          valid[w] = this->NodeValid[row + a];
+          if (valid[w])
+            this->GatherNode(row + a, node);
+          else
+            std::fill(node, node + nc, 0.0);
+        }
+      }
+    bv::CellControlPoints(scratch.data(), valid, nc, beta, limitChannel, out);
+    return true;
+  }
   auto values = [this](int i, int j, int k, double* node)
   { this->GatherNode(this->NodeId(i, j, k), node); };
   auto valid = [this](int i, int j, int k) { return this->IsNodeValid(i, j, k); };
