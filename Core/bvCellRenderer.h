@@ -1271,7 +1271,8 @@ private:
   /// 67.3 / 71.0 dB, 0.02 px 68.7 / 71.6 dB; one step per pixel 69.4 / 72.1 dB; the blunt fin's
   /// frame costs 5.81 / 5.87 / 6.07 G instructions, 6.8 G at one step per pixel).
   static constexpr double FacePixelTolerance = 0.05;
-  /// ... within this fraction of the transfer function's range of its data, ...
+  /// ... within this fraction of the transfer function's range of its data (the faces and
+  /// their edges; the sheets take SheetDataTolerance), ...
   static constexpr double DataTolerance = 1.0 / 2048.0;
   /// The cell's sheets and their u, v steps keep their data within this larger fraction: a
   /// segment's data error shifts its colour and opacity, a face's its entry or exit too (the

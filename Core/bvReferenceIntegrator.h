@@ -169,10 +169,6 @@ inline bool SplitReferenceCell(const double* ctrl, const Frame& frame,
   for (int i = 0; i < 256; ++i)
     if (!std::isfinite(ctrl[i]))
       return false;
-  glm::dvec3 view[64];
-  for (int i = 0; i < 64; ++i)
-    view[i] = glm::dvec3(
-      frame.WorldToView * glm::dvec4(ctrl[4 * i], ctrl[4 * i + 1], ctrl[4 * i + 2], 1.0));
   bool away = true;
   const int axis = CellRenderer::SheetAxis(ctrl, frame, away);
   struct Piece
