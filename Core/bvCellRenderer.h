@@ -1125,10 +1125,9 @@ private:
       o[3] = c[3];
       o[4] = p[3];
       o[5] = 0.0; // set after orientation
-      // Frame::ScreenX / ScreenY, the same arithmetic.
       const bool front = c[2] > 0.0;
-      const double sx = front ? (c[0] / c[2] * 0.5 + 0.5) * frame.Width : 0.0;
-      const double sy = front ? (c[1] / c[2] * 0.5 + 0.5) * frame.Height : 0.0;
+      const double sx = front ? frame.ScreenX(c[0], c[2]) : 0.0;
+      const double sy = front ? frame.ScreenY(c[1], c[2]) : 0.0;
       o[6] = sx;
       o[7] = sy;
       x0 = std::min(x0, sx);
@@ -1295,13 +1294,14 @@ private:
    * largest second difference of its control rows in screen pixels (curv) and in data
    * (dcurv): Wang's bound for cubics, n >= sqrt(3/4 M / tolerance) (the chord of a step h
    * deviates at most h^2 max|f''| / 8 and |f''| <= 6 M); wRatio is the largest over the
-   * smallest clip w of the control points (perspective).
+   * smallest clip w of the control points (perspective); pixels and dataTolerance are the
+   * chords' tolerances in pixels and as a fraction of the range.
    */
   static double Flatness(double curv, double dcurv, double wRatio, double range,
-    double pixels = PixelTolerance, double data = SheetDataTolerance)
+    double pixels = PixelTolerance, double dataTolerance = SheetDataTolerance)
   {
     const double geometry = std::sqrt(0.75 * curv / pixels);
-    data = range > 0.0 ? std::sqrt(0.75 * dcurv / (data * range)) : 0.0;
+    const double data = range > 0.0 ? std::sqrt(0.75 * dcurv / (dataTolerance * range)) : 0.0;
     const double perspective = (wRatio - 1.0) / PerspectiveTolerance;
     return std::max({ geometry, data, perspective });
   }
