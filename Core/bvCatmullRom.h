@@ -150,6 +150,7 @@ inline void CellControlPoints(const double* window, const uint8_t* valid, int nc
   if (nc == 4 && std::all_of(valid, valid + 64, [](uint8_t f) { return f != 0; }))
   {
     const bool limit3 = limitChannel && limitChannel[3];
+    const double half = 0.5 * beta;
     auto central = [&](const double* in, double* o, int first, int stride)
     {
       const double* p0 = in + 4 * first;
@@ -160,15 +161,23 @@ inline void CellControlPoints(const double* window, const uint8_t* valid, int nc
       double* o1 = o0 + 4 * stride;
       double* o2 = o1 + 4 * stride;
       double* o3 = o2 + 4 * stride;
+      // SegmentBezier's central case on the four channels at once, without a branch (the
+      // compiler pairs them in vector registers); the limited data channel again after.
+      constexpr double Third = 1.0 / 3.0;
       for (int ch = 0; ch < 4; ++ch)
       {
-        const double v[4] = { p0[ch], p1[ch], p2[ch], p3[ch] };
+        o0[ch] = p1[ch];
+        o1[ch] = p1[ch] + half * (p2[ch] - p0[ch]) * Third;
+        o2[ch] = p2[ch] - half * (p3[ch] - p1[ch]) * Third;
+        o3[ch] = p2[ch];
+      }
+      if (limit3)
+      {
+        const double v[4] = { p0[3], p1[3], p2[3], p3[3] };
         double r[4];
-        SegmentBezier(v, true, true, beta, ch == 3 && limit3, r);
-        o0[ch] = r[0];
-        o1[ch] = r[1];
-        o2[ch] = r[2];
-        o3[ch] = r[3];
+        SegmentBezier(v, true, true, beta, true, r);
+        o1[3] = r[1];
+        o2[3] = r[2];
       }
     };
     for (int c = 0; c < 4; ++c)

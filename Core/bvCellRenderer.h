@@ -64,6 +64,15 @@
 #include <type_traits>
 #include <vector>
 
+/// Forces inlining where the compiler's heuristics would not (a per-segment call's overhead).
+#if defined(__GNUC__) || defined(__clang__)
+#define BV_ALWAYS_INLINE inline __attribute__((always_inline))
+#elif defined(_MSC_VER)
+#define BV_ALWAYS_INLINE __forceinline
+#else
+#define BV_ALWAYS_INLINE inline
+#endif
+
 namespace bv
 {
 
@@ -94,18 +103,26 @@ public:
     this->LoF = static_cast<float>(lo);
     this->ScaleF = static_cast<float>(this->Scale);
     this->Entries = n;
-    this->Table.resize(static_cast<size_t>(n) * 5);
+    this->Table.assign(static_cast<size_t>(n) * 10, 0.f);
     this->Visible.assign(static_cast<size_t>(n) + 1, 0);
     for (int i = 0; i < n; ++i)
     {
       float c[4];
       rgba(lo + (hi - lo) * i / (n - 1), c);
-      float* t = &this->Table[static_cast<size_t>(i) * 5];
+      float* t = &this->Table[static_cast<size_t>(i) * 10];
       for (int k = 0; k < 4; ++k)
         t[k] = std::isfinite(c[k]) ? std::min(std::max(c[k], 0.f), 1.f) : 0.f;
       // ln(1 - a), bounded so that a fully opaque entry stays finite.
       t[4] = static_cast<float>(std::log1p(-std::min(static_cast<double>(t[3]), 1.0 - 1e-7)));
       this->Visible[i + 1] = this->Visible[i] + (t[3] > 0.f ? 1 : 0);
+    }
+    // Each entry's differences to the next, for the lookup's interpolation (the same float
+    // subtraction it would make; the last entry's stay 0, never read).
+    for (int i = 0; i + 1 < n; ++i)
+    {
+      float* t = &this->Table[static_cast<size_t>(i) * 10];
+      for (int k = 0; k < 5; ++k)
+        t[5 + k] = t[10 + k] - t[k];
     }
   }
   /**
@@ -152,11 +169,11 @@ private:
       x = last;
     const int i = std::min(static_cast<int>(x), this->Entries - 2);
     const float f = static_cast<float>(x - static_cast<T>(i));
-    const float* a = &this->Table[static_cast<size_t>(i) * 5];
+    const float* a = &this->Table[static_cast<size_t>(i) * 10];
     for (int k = 0; k < 5; ++k)
-      out[k] = a[k] + f * (a[k + 5] - a[k]);
+      out[k] = a[k] + f * a[k + 5];
   }
-  std::vector<float> Table;
+  std::vector<float> Table; // per entry r, g, b, a, ln(1 - a), then their differences to the next
   std::vector<int> Visible; // entries [0, i) of opacity > 0, for Transparent
   double Lo = 0.0, Hi = 1.0, Scale = 1.0;
   float LoF = 0.f, ScaleF = 1.f;
@@ -739,7 +756,19 @@ public:
     atLeast(this->GapEnd, area);
     atLeast(this->FaceHitCount, area);
     std::fill(this->FaceHitCount.begin(), this->FaceHitCount.begin() + area, HitCount(0));
-    auto local = [&](int x, int y) { return static_cast<size_t>(y - box.Y0) * bw + (x - box.X0); };
+    // The fragments' per-pixel index and arrays, captured by value: by reference they were
+    // loaded again through the closures at every fragment.
+    const ptrdiff_t origin = -(static_cast<ptrdiff_t>(box.Y0) * bw + box.X0);
+    auto local = [origin, bw](int x, int y)
+    { return static_cast<size_t>(origin + static_cast<ptrdiff_t>(y) * bw + x); };
+    Hit* const entries = this->Entry.data();
+    Hit* const exits = this->Exit.data();
+    Hit* const prevs = this->Prev.data();
+    Hit* const gapStarts = this->GapStart.data();
+    Hit* const gapEnds = this->GapEnd.data();
+    Hit* const faceHits = this->FaceHits.data();
+    int* const stamps = this->Stamp.data();
+    HitCount* const hitCounts = this->FaceHitCount.data();
 
     // 6. The six faces give each pixel's entry and exit. A face shared by two cells is
     // tessellated identically by both (RenderFace), so the exit of one is the entry of the
@@ -750,24 +779,24 @@ public:
     // not interpolate it (the fragment is inlined there).
     auto faceFragment = [&](auto withW)
     {
-      return [&, withW](int x, int y, float d, float s, float wp)
+      return [=](int x, int y, float d, float s, float wp)
       {
         if constexpr (!decltype(withW)::value)
           wp = 0.f;
         const size_t l = local(x, y);
-        HitCount& n = this->FaceHitCount[l];
+        HitCount& n = hitCounts[l];
         if (n == 0)
         {
-          this->Entry[l] = this->Exit[l] = Hit{ d, s, wp };
-          this->Prev[l] = this->GapStart[l] = Hit{ nan, 0.f, 0.f };
-          this->Stamp[l] = -1;
+          entries[l] = exits[l] = Hit{ d, s, wp };
+          prevs[l] = gapStarts[l] = Hit{ nan, 0.f, 0.f };
+          stamps[l] = -1;
         }
-        else if (d < this->Entry[l].D)
-          this->Entry[l] = Hit{ d, s, wp };
-        else if (d > this->Exit[l].D)
-          this->Exit[l] = Hit{ d, s, wp };
+        else if (d < entries[l].D)
+          entries[l] = Hit{ d, s, wp };
+        else if (d > exits[l].D)
+          exits[l] = Hit{ d, s, wp };
         if (n < 4)
-          this->FaceHits[4 * l + n] = Hit{ d, s, wp };
+          faceHits[4 * l + n] = Hit{ d, s, wp };
         n = static_cast<HitCount>(std::min(n + 1, 5));
       };
     };
@@ -813,11 +842,12 @@ public:
 
     // 7. The interior sheets (forward differences, or direct evaluation: DirectSheets); each
     // hit ends a segment.
-    auto composite = [&](size_t l, int x, int y, const Hit& a, const Hit& b)
+    auto composite = [&, gapStarts, gapEnds, prevs](
+                       size_t l, int x, int y, const Hit& a, const Hit& b)
     {
       const size_t pix = static_cast<size_t>(y) * frame.Width + x;
-      const Hit& g0 = this->GapStart[l];
-      const Hit& g1 = this->GapEnd[l];
+      const Hit& g0 = gapStarts[l];
+      const Hit& g1 = gapEnds[l];
       if (std::isnan(g0.D) || !(b.D > g0.D) || !(a.D < g1.D))
         this->Segment(frame, pix, a, b, tf, settings, stats);
       else
@@ -827,28 +857,29 @@ public:
         if (b.D > g1.D)
           this->Segment(frame, pix, g1, b, tf, settings, stats);
       }
-      this->Prev[l] = b;
+      prevs[l] = b;
     };
     // The hits of sheet r at the pixels.
     auto sheetFragment = [&](int r)
     {
       // Every vertex of sheet r has the parametric w r / nw: it is not interpolated.
       const float wq = static_cast<float>(r) / nw;
-      return [&, r, wq](int x, int y, float d, float s, float)
+      return [&, r, wq, local, hitCounts, stamps, entries, exits, prevs](
+               int x, int y, float d, float s, float)
       {
         const size_t l = local(x, y);
-        HitCount& faces = this->FaceHitCount[l];
+        HitCount& faces = hitCounts[l];
         if (faces == 0)
           return; // outside the cell's faces (a sliver of the tessellation)
-        if (this->Stamp[l] == r)
+        if (stamps[l] == r)
         {
           ++stats.Redundant;
           return;
         }
-        this->Stamp[l] = r;
+        stamps[l] = r;
         const Hit hit{ d, s, wq };
-        Hit& exit = this->Exit[l];
-        Hit& prev = this->Prev[l];
+        Hit& exit = exits[l];
+        Hit& prev = prevs[l];
         if (faces == 1 || faces == OpenExit)
         {
           // One face hit only: the other lies in a sliver between two faces of this cell that
@@ -858,22 +889,22 @@ public:
           if (faces == 1 && d < exit.D)
           {
             faces = 2;
-            this->Entry[l] = prev = hit;
+            entries[l] = prev = hit;
           }
           else if (d > exit.D)
           {
             if (std::isnan(prev.D))
-              prev = this->Entry[l];
+              prev = entries[l];
             faces = OpenExit;
             exit = hit;
             composite(l, x, y, prev, hit);
           }
           return;
         }
-        if (!(exit.D > this->Entry[l].D))
+        if (!(exit.D > entries[l].D))
           return; // outside the cell's faces (a sliver of the tessellation)
         if (std::isnan(prev.D))
-          prev = this->Entry[l];
+          prev = entries[l];
         if (d > prev.D && d < exit.D)
           composite(l, x, y, prev, hit);
       };
@@ -1365,16 +1396,13 @@ private:
     int64_t faceId, Fragment&& fragment)
   {
     // Face net f(a, b), a, b in 0..3, as indices into oc.
+    const int stride[3] = { 1, 4, 16 };
+    const int base = index * stride[axis], sa = stride[axis == 0 ? 1 : 0],
+              sb = stride[axis == 2 ? 1 : 2];
     int net[16];
     for (int b = 0; b < 4; ++b)
       for (int a = 0; a < 4; ++a)
-      {
-        int ijk[3];
-        ijk[axis] = index;
-        ijk[axis == 0 ? 1 : 0] = a;
-        ijk[axis == 2 ? 1 : 2] = b;
-        net[a + 4 * b] = ijk[0] + 4 * ijk[1] + 16 * ijk[2];
-      }
+        net[a + 4 * b] = base + a * sa + b * sb;
     // A face whose control points' screen box holds no pixel centre of box (NoCentre) has no
     // fragments: it is not computed (nor kept: its neighbour skips it alike). Edge-on faces of
     // thin cells: 48% of the LOx post's faces, 21% of the blunt fin's.
@@ -1865,7 +1893,7 @@ private:
   }
 
   /// Composites the ray segment a -> b (a.D < b.D) at pixel pix (keeps it, deferred).
-  void Segment(Frame& frame, size_t pix, const Hit& a, const Hit& b,
+  BV_ALWAYS_INLINE void Segment(Frame& frame, size_t pix, const Hit& a, const Hit& b,
     const TransferFunctionTable& tf, const RenderSettings& settings, RenderStatistics& stats)
   {
     Pixel& out = frame.Color[pix];
