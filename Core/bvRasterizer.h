@@ -78,16 +78,17 @@ inline bool OwnsTies(const RasterVertex& a, const RasterVertex& b)
   const int64_t dy = b.Y - a.Y, dx = b.X - a.X;
   return dy < 0 || (dy == 0 && dx < 0);
 }
-/// Smallest pixel index whose centre is >= v (fixed point), and largest whose centre is <= v.
+/// Smallest pixel index whose centre is >= v (fixed point), and largest whose centre is <= v:
+/// ceil and floor of (v - 1/2 pixel) / SubPixelScale, as arithmetic right shifts (floor
+/// division by a power of two for either sign: defined so in C++20, and what GCC, Clang and
+/// MSVC do before it), without the branches of dividing each sign apart.
 inline int64_t FirstCentreAtOrAbove(int64_t v)
 {
-  const int64_t t = v - SubPixelScale / 2;
-  return t >= 0 ? (t + SubPixelScale - 1) / SubPixelScale : -((-t) / SubPixelScale);
+  return (v - SubPixelScale / 2 + (SubPixelScale - 1)) >> SubPixelBits;
 }
 inline int64_t LastCentreAtOrBelow(int64_t v)
 {
-  const int64_t t = v - SubPixelScale / 2;
-  return t >= 0 ? t / SubPixelScale : -((-t + SubPixelScale - 1) / SubPixelScale);
+  return (v - SubPixelScale / 2) >> SubPixelBits;
 }
 } // namespace detail
 

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The window-free renderer core on exact properties and closed forms:
-// - the rasterizer covers each pixel centre of a shared-edge mesh exactly once (watertight);
+// - the rasterizer covers each pixel centre of a shared-edge mesh exactly once (watertight),
+//   its pixel-centre bounds the ceil / floor of a coordinate of either sign;
 // - a homogeneous slab of physical thickness L, meshed with strongly non-uniform warped cells,
 //   composites in Physical mode to 1 - (1 - a)^(ds/u) at every covered pixel within 1%, ds the
 //   path length of the pixel's ray through the slab (parallel and perspective);
@@ -164,6 +165,23 @@ void TestRasterizerWatertight()
     for (int x = 5; x < 18; ++x)
       holes += count[y * 32 + x] == 0;
   BV_CHECK(holes == 0, "%d interior pixels not covered", holes);
+  // The first and last pixel centres at or beyond a fixed-point coordinate, either sign: the
+  // ceil and floor of (v - 1/2 pixel) in pixels (arithmetic shifts in the rasterizer).
+  int wrong = 0;
+  for (int64_t v = -4 * bv::SubPixelScale - 3; v <= 4 * bv::SubPixelScale + 3; ++v)
+  {
+    const double t = (static_cast<double>(v) - bv::SubPixelScale / 2) / bv::SubPixelScale;
+    wrong += bv::detail::FirstCentreAtOrAbove(v) != static_cast<int64_t>(std::ceil(t));
+    wrong += bv::detail::LastCentreAtOrBelow(v) != static_cast<int64_t>(std::floor(t));
+  }
+  const int64_t far = static_cast<int64_t>(bv::MaxScreenCoordinate) * bv::SubPixelScale;
+  for (int64_t v : { -far, -far + 1, far - 1, far })
+  {
+    const double t = (static_cast<double>(v) - bv::SubPixelScale / 2) / bv::SubPixelScale;
+    wrong += bv::detail::FirstCentreAtOrAbove(v) != static_cast<int64_t>(std::ceil(t));
+    wrong += bv::detail::LastCentreAtOrBelow(v) != static_cast<int64_t>(std::floor(t));
+  }
+  BV_CHECK(wrong == 0, "%d pixel-centre bounds differ from ceil / floor", wrong);
 }
 
 void TestPhysicalSlab(
