@@ -65,12 +65,14 @@
 #include <vector>
 
 /// Forces inlining where the compiler's heuristics would not (a per-segment call's overhead).
+#ifndef BV_ALWAYS_INLINE
 #if defined(__GNUC__) || defined(__clang__)
 #define BV_ALWAYS_INLINE inline __attribute__((always_inline))
 #elif defined(_MSC_VER)
 #define BV_ALWAYS_INLINE __forceinline
 #else
 #define BV_ALWAYS_INLINE inline
+#endif
 #endif
 
 namespace bv
@@ -1397,12 +1399,12 @@ private:
   {
     // Face net f(a, b), a, b in 0..3, as indices into oc.
     const int stride[3] = { 1, 4, 16 };
-    const int base = index * stride[axis], sa = stride[axis == 0 ? 1 : 0],
-              sb = stride[axis == 2 ? 1 : 2];
+    const int base = index * stride[axis], strideA = stride[axis == 0 ? 1 : 0],
+              strideB = stride[axis == 2 ? 1 : 2];
     int net[16];
     for (int b = 0; b < 4; ++b)
       for (int a = 0; a < 4; ++a)
-        net[a + 4 * b] = base + a * sa + b * sb;
+        net[a + 4 * b] = base + a * strideA + b * strideB;
     // A face whose control points' screen box holds no pixel centre of box (NoCentre) has no
     // fragments: it is not computed (nor kept: its neighbour skips it alike). Edge-on faces of
     // thin cells: 48% of the LOx post's faces, 21% of the blunt fin's.

@@ -174,8 +174,8 @@ void TestRasterizerWatertight()
     wrong += bv::detail::FirstCentreAtOrAbove(v) != static_cast<int64_t>(std::ceil(t));
     wrong += bv::detail::LastCentreAtOrBelow(v) != static_cast<int64_t>(std::floor(t));
   }
-  const int64_t far = static_cast<int64_t>(bv::MaxScreenCoordinate) * bv::SubPixelScale;
-  for (int64_t v : { -far, -far + 1, far - 1, far })
+  const int64_t guard = static_cast<int64_t>(bv::MaxScreenCoordinate) * bv::SubPixelScale;
+  for (int64_t v : { -guard, -guard + 1, guard - 1, guard })
   {
     const double t = (static_cast<double>(v) - bv::SubPixelScale / 2) / bv::SubPixelScale;
     wrong += bv::detail::FirstCentreAtOrAbove(v) != static_cast<int64_t>(std::ceil(t));
