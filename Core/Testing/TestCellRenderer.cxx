@@ -168,19 +168,17 @@ void TestRasterizerWatertight()
   // The first and last pixel centres at or beyond a fixed-point coordinate, either sign: the
   // ceil and floor of (v - 1/2 pixel) in pixels (arithmetic shifts in the rasterizer).
   int wrong = 0;
-  for (int64_t v = -4 * bv::SubPixelScale - 3; v <= 4 * bv::SubPixelScale + 3; ++v)
+  auto check = [&wrong](int64_t v)
   {
     const double t = (static_cast<double>(v) - bv::SubPixelScale / 2) / bv::SubPixelScale;
     wrong += bv::detail::FirstCentreAtOrAbove(v) != static_cast<int64_t>(std::ceil(t));
     wrong += bv::detail::LastCentreAtOrBelow(v) != static_cast<int64_t>(std::floor(t));
-  }
+  };
+  for (int64_t v = -4 * bv::SubPixelScale - 3; v <= 4 * bv::SubPixelScale + 3; ++v)
+    check(v);
   const int64_t guard = static_cast<int64_t>(bv::MaxScreenCoordinate) * bv::SubPixelScale;
   for (int64_t v : { -guard, -guard + 1, guard - 1, guard })
-  {
-    const double t = (static_cast<double>(v) - bv::SubPixelScale / 2) / bv::SubPixelScale;
-    wrong += bv::detail::FirstCentreAtOrAbove(v) != static_cast<int64_t>(std::ceil(t));
-    wrong += bv::detail::LastCentreAtOrBelow(v) != static_cast<int64_t>(std::floor(t));
-  }
+    check(v);
   BV_CHECK(wrong == 0, "%d pixel-centre bounds differ from ceil / floor", wrong);
 }
 
