@@ -1,6 +1,7 @@
 """ParaView's colour-map and opacity editors, Scalar Opacity Unit Distance, vector components,
 the colour legend, LOD and progress all drive the Bezier Volume representation."""
 import sys
+import time
 
 from bv_scenes import setup_scene
 from bv_testing import load_plugin
@@ -86,8 +87,13 @@ print("image sample distance: interactive %.1f, still %.1f" % (interactive, stil
 if interactive != 3.0 or still != 1.0:
     failures.append("LOD image sample distance")
 # Progress: the mapper's progress reaches ParaView's progress handler.
+# The handler passes an event on only when ProgressInterval seconds (clamped to >= 0.01) have
+# gone by since the last event it passed, and a 160 x 160 render takes a few milliseconds on a
+# fast machine: the previous render's last event can swallow all of this one's. Waiting out
+# the interval first makes this render's first event (the mapper's 0 at its start) pass.
 handler = servermanager.ActiveConnection.Session.GetProgressHandler()
-handler.SetProgressInterval(0.0)  # report every event (the render is short)
+handler.SetProgressInterval(0.0)
+time.sleep(2.0 * handler.GetProgressInterval() + 0.05)
 seen = []
 tag = handler.AddObserver("ProgressEvent", lambda obj, ev: seen.append(
     (obj.GetLastProgressText(), obj.GetLastProgress())))
