@@ -118,6 +118,22 @@ public:
       t[4] = static_cast<float>(std::log1p(-std::min(static_cast<double>(t[3]), 1.0 - 1e-7)));
       this->Visible[i + 1] = this->Visible[i] + (t[3] > 0.f ? 1 : 0);
     }
+    // The largest extinction -ln(1 - a) over entries [i, i + 2^l), level l after level l - 1,
+    // for MaxExtinction's queries of any interval in two reads.
+    int levels = 1;
+    while ((2 << (levels - 1)) <= n)
+      ++levels;
+    this->Extinction.assign(static_cast<size_t>(levels) * n, 0.f);
+    for (int i = 0; i < n; ++i)
+      this->Extinction[i] = -this->Table[static_cast<size_t>(i) * 10 + 4];
+    for (int l = 1; l < levels; ++l)
+    {
+      const float* below = &this->Extinction[static_cast<size_t>(l - 1) * n];
+      float* level = &this->Extinction[static_cast<size_t>(l) * n];
+      for (int i = 0; i + (1 << l) <= n; ++i)
+        level[i] = std::max(below[i], below[i + (1 << (l - 1))]);
+    }
+    this->MaxAll = this->MaxExtinction(lo, hi);
     // Each entry's differences to the next, for the lookup's interpolation (the same float
     // subtraction it would make; the last entry's stay 0, never read).
     for (int i = 0; i + 1 < n; ++i)
@@ -155,6 +171,36 @@ public:
   /// The same in float (the renderer's segments, whose data values are float).
   void Lookup(float s, float out[5]) const { this->LookupAt((s - this->LoF) * this->ScaleF, out); }
   double GetRangeMin() const { return this->Lo; }
+  /// The table's largest extinction (MaxExtinction over its whole range).
+  double GetMaxExtinction() const { return this->MaxAll; }
+  /**
+   * The largest extinction -ln(1 - a) any lookup (double or float) of a value in [lo, hi]
+   * gives: the interpolation is linear between entries, so the largest of the entries
+   * spanning the interval, widened by one entry each side (as Transparent). The whole table's
+   * for NaN bounds; 0 for an empty table.
+   */
+  double MaxExtinction(double lo, double hi) const
+  {
+    const int n = this->Entries;
+    if (n < 2)
+      return 0.0;
+    const double last = n - 1;
+    double x0 = (lo - this->Lo) * this->Scale, x1 = (hi - this->Lo) * this->Scale;
+    if (!(x0 <= x1))
+    {
+      x0 = 0.0;
+      x1 = last;
+    }
+    x0 = std::min(std::max(x0, 0.0), last);
+    x1 = std::min(std::max(x1, 0.0), last);
+    const int i0 = std::max(static_cast<int>(x0) - 1, 0);
+    const int i1 = std::min(static_cast<int>(x1) + 2, n - 1);
+    int l = 0;
+    while ((2 << l) <= i1 - i0 + 1)
+      ++l;
+    const float* level = &this->Extinction[static_cast<size_t>(l) * n];
+    return std::max(level[i0], level[i1 + 1 - (1 << l)]);
+  }
   double GetRangeMax() const { return this->Hi; }
   int GetSize() const { return this->Entries; }
   bool Empty() const { return this->Entries < 2; }
@@ -177,7 +223,8 @@ private:
   }
   std::vector<float> Table; // per entry r, g, b, a, ln(1 - a), then their differences to the next
   std::vector<int> Visible; // entries [0, i) of opacity > 0, for Transparent
-  double Lo = 0.0, Hi = 1.0, Scale = 1.0;
+  std::vector<float> Extinction; // -ln(1 - a) maxima over 2^l entries, level by level
+  double Lo = 0.0, Hi = 1.0, Scale = 1.0, MaxAll = 0.0;
   float LoF = 0.f, ScaleF = 1.f;
   int Entries = 0;
 };
@@ -236,6 +283,7 @@ struct Frame
   std::vector<Pixel> Color;
   std::vector<float> OpaqueDepth, FrontDepth;
   std::vector<float> RayFactor; ///< physical length per unit of view depth along each pixel's ray
+  double MaxRayFactor = 1.0;    ///< the largest of RayFactor (Setup)
   /// A number no other Setup in this process has given: faces kept by their ids
   /// (RenderCell's faceIds) are only given back within the frame that computed them.
   uint64_t Serial = 0;
@@ -264,6 +312,7 @@ struct Frame
     this->OpaqueDepth.assign(n, std::numeric_limits<float>::infinity());
     this->FrontDepth.assign(n, std::numeric_limits<float>::infinity());
     this->RayFactor.assign(n, 1.f);
+    this->MaxRayFactor = 1.0;
     for (int y = 0; y < this->Height; ++y)
       for (int x = 0; x < this->Width; ++x)
       {
@@ -272,6 +321,7 @@ struct Frame
         const glm::dvec3 d = unproject(nx, ny, 1.0) - unproject(nx, ny, -1.0);
         const double f = std::fabs(d.z) > 0.0 ? glm::length(d) / std::fabs(d.z) : 1.0;
         this->RayFactor[static_cast<size_t>(y) * this->Width + x] = static_cast<float>(f);
+        this->MaxRayFactor = std::max(this->MaxRayFactor, static_cast<double>(f));
       }
   }
   /// Screen position in pixels of a clip-space point with w > 0.
@@ -300,24 +350,26 @@ struct FaceFragment
  */
 struct FaceContext
 {
-  int Steps[2]; // the step cap, in front of the near plane (1 or 0)
+  int Steps; // the step cap (>= 1), negative behind the near plane
   int Rect[4];
+  float Depth;         // the chords' view-depth tolerance per extinction (0: none)
   double Tolerance[2]; // the flatness range and the step scale
-  void Set(bool allInFront, int maxSteps, double range, double scale, const PixelRect& r)
+  void Set(
+    bool allInFront, int maxSteps, double range, float depth, double scale, const PixelRect& r)
   {
-    this->Steps[0] = maxSteps;
-    this->Steps[1] = allInFront ? 1 : 0;
+    this->Steps = allInFront ? maxSteps : -maxSteps;
     this->Rect[0] = r.X0;
     this->Rect[1] = r.Y0;
     this->Rect[2] = r.X1;
     this->Rect[3] = r.Y1;
+    this->Depth = depth;
     this->Tolerance[0] = range;
     this->Tolerance[1] = scale;
   }
   bool operator==(const FaceContext& o) const
   {
-    return std::memcmp(this->Steps, o.Steps, sizeof(this->Steps)) == 0 &&
-      std::memcmp(this->Rect, o.Rect, sizeof(this->Rect)) == 0 &&
+    return this->Steps == o.Steps && std::memcmp(this->Rect, o.Rect, sizeof(this->Rect)) == 0 &&
+      std::memcmp(&this->Depth, &o.Depth, sizeof(this->Depth)) == 0 &&
       std::memcmp(this->Tolerance, o.Tolerance, sizeof(this->Tolerance)) == 0;
   }
 };
@@ -336,11 +388,11 @@ struct FaceNetKey
   double Near = 0.0; // the near plane decides which vertices are valid
   uint64_t Hash = 0;
   /// The canonical net and what, with it, decides the face's step counts and fragments:
-  /// the cell's flatness range (< 0 without), step scale and cap, whether it lies in front
-  /// of the near plane, the rectangle and the frame.
+  /// the cell's flatness range (< 0 without), depth tolerance, step scale and cap, whether it lies
+  /// in front of the near plane, the rectangle and the frame.
   template <int NF>
-  void Set(const double (*net)[NF], bool allInFront, int maxSteps, double range, double scale,
-    const PixelRect& r, const Frame& frame)
+  void Set(const double (*net)[NF], bool allInFront, int maxSteps, double range, float depth,
+    double scale, const PixelRect& r, const Frame& frame)
   {
     int corner = 0;
     for (int i : { 0, 3, 12, 15 })
@@ -360,7 +412,7 @@ struct FaceNetKey
         h = (h ^ w) * 0xff51afd7ed558ccdull;
       }
     this->NetHash = h ^ (h >> 32);
-    this->Context.Set(allInFront, maxSteps, range, scale, r);
+    this->Context.Set(allInFront, maxSteps, range, depth, scale, r);
     this->Size[0] = frame.Width;
     this->Size[1] = frame.Height;
     this->Near = frame.NearDepth;
@@ -381,8 +433,8 @@ struct FaceNetKey
  * A face identified by the id its cells gave it (RenderCell's faceIds: the same in both cells
  * of the face, no other face's within the frame) and what, with its control net, decides its
  * fragments: the frame (its Serial), the cell's step cap and near-plane state, the flatness
- * range, the step scale and the rectangle. 64 bytes, against FaceNetKey's 232: the store's
- * working set stays in cache when every face is kept.
+ * range and depth tolerance, the step scale and the rectangle. 64 bytes, against FaceNetKey's 232:
+ * the store's working set stays in cache when every face is kept.
  */
 struct FaceIdKey
 {
@@ -390,12 +442,12 @@ struct FaceIdKey
   uint64_t Serial = 0;
   FaceContext Context;
   uint64_t Hash = 0;
-  void Set(int64_t id, bool allInFront, int maxSteps, double range, double scale,
+  void Set(int64_t id, bool allInFront, int maxSteps, double range, float depth, double scale,
     const PixelRect& r, const Frame& frame)
   {
     this->Id = id;
     this->Serial = frame.Serial;
-    this->Context.Set(allInFront, maxSteps, range, scale, r);
+    this->Context.Set(allInFront, maxSteps, range, depth, scale, r);
     uint64_t h = (static_cast<uint64_t>(id) ^ (this->Serial << 40)) * 0x9e3779b97f4a7c15ull;
     this->Hash = h ^ (h >> 32);
   }
@@ -802,6 +854,7 @@ public:
         n = static_cast<HitCount>(std::min(n + 1, 5));
       };
     };
+    const float faceDepth = FaceDepthScale(settings, frame);
     for (int face = 0; face < 6; ++face)
     {
       const PixelRect* shareIn = share ? &clip : nullptr;
@@ -812,11 +865,11 @@ public:
         ? faceIds[2 * axes[n] + ((flip[n] ? 3 - index : index) == 3 ? 1 : 0)]
         : UnknownFace;
       if (settings.Opacity == OpacityMode::PerLayer)
-        this->RenderFace(frame, oc, n, index, scale, maxSteps, allInFront, faceRange, box, shareIn,
-          id, faceFragment(std::true_type{}));
+        this->RenderFace(frame, tf, oc, n, index, scale, maxSteps, allInFront, faceRange, faceDepth,
+          box, shareIn, id, faceFragment(std::true_type{}));
       else
-        this->RenderFace(frame, oc, n, index, scale, maxSteps, allInFront, faceRange, box, shareIn,
-          id, faceFragment(std::false_type{}));
+        this->RenderFace(frame, tf, oc, n, index, scale, maxSteps, allInFront, faceRange, faceDepth,
+          box, shareIn, id, faceFragment(std::false_type{}));
     }
     // A cell that is not convex along a pixel's ray (the paper's torus: a quarter turn per
     // cell) has four face hits there: in, out, in again, out. The gap between the second and
@@ -1304,8 +1357,11 @@ private:
   /// frame costs 5.81 / 5.87 / 6.07 G instructions, 6.8 G at one step per pixel).
   static constexpr double FacePixelTolerance = 0.05;
   /// ... within this fraction of the transfer function's range of its data (the faces and
-  /// their edges; the sheets take SheetDataTolerance), ...
-  static constexpr double DataTolerance = 1.0 / 2048.0;
+  /// their edges; the sheets take SheetDataTolerance), ... (1/2048 before the depth term, whose
+  /// job it did as a side effect: at 1/1024 without it the twisted ring of the robustness test
+  /// fell to 49.8 / 40.7 dB; with it 53.2 / 42.2, combustor -4%, the accuracy scenes within
+  /// -0.3 dB, the torus +0.7 dB) ...
+  static constexpr double DataTolerance = 1.0 / 1024.0;
   /// The cell's sheets and their u, v steps keep their data within this larger fraction: a
   /// segment's data error shifts its colour and opacity, a face's its entry or exit too (the
   /// faces keep DataTolerance). Measured at 512^2 against the reference, Step Scale 1, from
@@ -1316,6 +1372,14 @@ private:
   static constexpr double SheetDataTolerance = 1.0 / 512.0;
   /// ... and a step's clip w varies by at most this fraction (screen-linear interpolation).
   static constexpr double PerspectiveTolerance = 0.05;
+  /// The faces' chords (and their edges') keep the optical depth of the ray's segment next to
+  /// them within this much of the surface's (Physical; FaceDepthScale, FaceFlatness): a face
+  /// bulging towards the viewer with a flat projection and flat data is otherwise one quad, its
+  /// entry depth off by the sag (1/1024 failed the slab test in one pixel, a face seen edge-on).
+  static constexpr double DepthTolerance = 1.0 / 2048.0;
+  /// The data of a ray's segment next to a face lie within this fraction of the range beyond
+  /// the face's own (DataExtinction).
+  static constexpr double ExtinctionMargin = 1.0 / 32.0;
   /// Sheets at least this fraction of one per pixel of the w control polygons: the rays'
   /// segments sample the data along them (measured at 512^2 against the reference, Step Scale 1:
   /// none 64.0 / 71.4 dB on the torus / blunt fin tricubic, 0.35 69.4 / 72.1 dB, one per pixel
@@ -1337,6 +1401,59 @@ private:
     const double data = range > 0.0 ? std::sqrt(0.75 * dcurv / (dataTolerance * range)) : 0.0;
     const double perspective = (wRatio - 1.0) / PerspectiveTolerance;
     return std::max({ geometry, data, perspective });
+  }
+
+  /**
+   * The faces' view-depth tolerance per unit of extinction: an error e in the depth of a face
+   * changes the length of the ray's segment next to it by at most e x the frame's largest ray
+   * factor, and its optical depth by that x its extinction / the unit distance (Physical), kept
+   * within DepthTolerance. 0 (no depth term) in the other modes, where the opacity of a segment
+   * does not depend on its length. A float, the same bits in both cells of a face
+   * (FaceContext).
+   */
+  static float FaceDepthScale(const RenderSettings& settings, const Frame& frame)
+  {
+    if (settings.Opacity != OpacityMode::Physical || !(settings.UnitDistance > 0.0))
+      return 0.f;
+    const double scale = DepthTolerance * settings.UnitDistance / frame.MaxRayFactor;
+    return std::isfinite(scale) ? static_cast<float>(scale) : 0.f;
+  }
+
+  /**
+   * The steps of a face's direction (Flatness) that also keep its chords within the view-depth
+   * tolerance of the surface (ddepth: the largest second difference, and 3 x twist, of its
+   * control points' view depth): depthScale (FaceDepthScale, 0 for none) over the extinction
+   * of the ray's segments next to the face. That is at most the table's largest (kmax); only
+   * where the depth term binds with it is the face's own computed, extinction(): the largest
+   * over the data of its control points widened by ExtinctionMargin of the range (the
+   * segment next to a face has its mean data there, the sheets' data steps at the default
+   * SheetsPerDataRange).
+   */
+  template <typename Extinction>
+  static double FaceFlatness(double curv, double dcurv, double ddepth, double wRatio, double range,
+    float depthScale, double kmax, Extinction&& extinction)
+  {
+    const double f = Flatness(curv, dcurv, wRatio, range, FacePixelTolerance, DataTolerance);
+    if (!(depthScale > 0.f) || !(ddepth > 0.0))
+      return f;
+    const double perExtinction = 0.75 * ddepth / depthScale; // squared steps per extinction
+    if (perExtinction * kmax <= f * f)
+      return f;
+    return std::max(f, std::sqrt(perExtinction * extinction()));
+  }
+
+  /// The largest extinction of data [lo, hi] widened by ExtinctionMargin of range.
+  static double DataExtinction(const TransferFunctionTable& tf, double lo, double hi, double range)
+  {
+    const double margin = ExtinctionMargin * range;
+    return tf.MaxExtinction(lo - margin, hi + margin);
+  }
+
+  /// Raises ddepth to the second difference a - 2 b + c of the view depth (channel 3), summed
+  /// as SecondDifference does.
+  static void DepthDifference(const double* a, const double* b, const double* c, double& ddepth)
+  {
+    ddepth = std::max(ddepth, std::fabs((a[3] + c[3]) - 2.0 * b[3]));
   }
 
   /// Raises curv2 (squared, screen pixels) and dcurv (data) to the second difference
@@ -1378,7 +1495,8 @@ private:
    * faces of a cell meeting at an edge may tessellate it differently (a sliver between their
    * chords, rays through which miss an entry or an exit; at one step per pixel it is far below
    * a pixel). With flatness the lattice takes fewer steps where the face is flat (its rows'
-   * second differences and twists, FacePixelTolerance), and each edge its own count from its
+   * second differences and twists in screen position, data and view depth: FaceFlatness;
+   * depth, FaceDepthScale, 0 for no depth term), and each edge its own count from its
    * four control points alone (EdgeSteps): the edge's vertices are then the same bit for bit in
    * every face meeting there, in this cell and its neighbours, and strips stitch them to the
    * lattice's inner vertices (ZipEdge), so the cell's faces are watertight. (Tried and
@@ -1393,9 +1511,9 @@ private:
    * piece of the face lies outside box (by its control points' convex hull) are skipped.
    */
   template <typename Fragment>
-  void RenderFace(const Frame& frame, const double* oc, int axis, int index, double scale,
-    int maxSteps, bool allInFront, double range, const PixelRect& box, const PixelRect* shareIn,
-    int64_t faceId, Fragment&& fragment)
+  void RenderFace(const Frame& frame, const TransferFunctionTable& tf, const double* oc, int axis,
+    int index, double scale, int maxSteps, bool allInFront, double range, float depth,
+    const PixelRect& box, const PixelRect* shareIn, int64_t faceId, Fragment&& fragment)
   {
     // Face net f(a, b), a, b in 0..3, as indices into oc.
     const int stride[3] = { 1, 4, 16 };
@@ -1432,7 +1550,7 @@ private:
     FaceIdKey idKey;
     if (byId)
     {
-      idKey.Set(faceId, allInFront, maxSteps, range, scale, *shareIn, frame);
+      idKey.Set(faceId, allInFront, maxSteps, range, depth, scale, *shareIn, frame);
       if (GiveBack(this->SharedById, this->SharedById.Find(idKey), box, fragment))
         return;
     }
@@ -1491,7 +1609,7 @@ private:
       byNet && (!allInFront || (fx1 - fx0) * (fy1 - fy0) >= SharedFaces::MinPixels);
     auto shared = [&]()
     {
-      key.Set(cnet, allInFront, maxSteps, range, scale, *shareIn, frame);
+      key.Set(cnet, allInFront, maxSteps, range, depth, scale, *shareIn, frame);
       return GiveBack(this->Shared, this->Shared.Find(key), box, fragment);
     };
     if (early && shared())
@@ -1502,7 +1620,7 @@ private:
     const bool flatness = range >= 0.0 && allInFront;
     bool zipped = flatness;
     const double diag = frame.Diagonal();
-    double len[2] = { 0, 0 }, curv[2] = { 0, 0 }, dcurv[2] = { 0, 0 };
+    double len[2] = { 0, 0 }, curv[2] = { 0, 0 }, dcurv[2] = { 0, 0 }, ddepth[2] = { 0, 0 };
     int edgeSteps[4] = { 0, 0, 0, 0 }; // the rows j = 0, 3 of each direction are the edges
     if (allInFront)
       for (int dir = 0; dir < 2; ++dir)
@@ -1516,14 +1634,17 @@ private:
           len[dir] = std::max(len[dir], d[0] + d[1] + d[2]);
           if (!flatness)
             continue;
-          double rowCurv = 0.0, rowDcurv = 0.0;
+          double rowCurv = 0.0, rowDcurv = 0.0, rowDdepth = 0.0;
           SecondDifference(pts[0], pts[1], pts[2], rowCurv, rowDcurv);
           SecondDifference(pts[1], pts[2], pts[3], rowCurv, rowDcurv);
+          DepthDifference(pts[0], pts[1], pts[2], rowDdepth);
+          DepthDifference(pts[1], pts[2], pts[3], rowDdepth);
           curv[dir] = std::max(curv[dir], rowCurv);
           dcurv[dir] = std::max(dcurv[dir], rowDcurv);
+          ddepth[dir] = std::max(ddepth[dir], rowDdepth);
           if (j == 0 || j == 3)
-            edgeSteps[2 * dir + (j == 3 ? 1 : 0)] =
-              EdgeSteps(pts, d, rowCurv, rowDcurv, scale, diag, maxSteps, range);
+            edgeSteps[2 * dir + (j == 3 ? 1 : 0)] = EdgeSteps(
+              pts, d, rowCurv, rowDcurv, rowDdepth, scale, diag, maxSteps, range, tf, depth);
         }
     int fn[2];
     for (int dir = 0; dir < 2; ++dir)
@@ -1537,18 +1658,38 @@ private:
         w0 = std::min(w0, oc[NC * best[i] + 2]);
         w1 = std::max(w1, oc[NC * best[i] + 2]);
       }
+      double faceExtinction = -1.0; // computed where the depth term needs it
+      auto extinction = [&]()
+      {
+        if (faceExtinction < 0.0)
+        {
+          double s0 = std::numeric_limits<double>::infinity(), s1 = -s0;
+          for (int i = 0; i < 16; ++i)
+          {
+            s0 = std::min(s0, oc[NC * best[i] + 4]);
+            s1 = std::max(s1, oc[NC * best[i] + 4]);
+          }
+          faceExtinction = DataExtinction(tf, s0, s1, range);
+        }
+        return faceExtinction;
+      };
       for (int b = 0; b < 3; ++b)
         for (int a = 0; a < 3; ++a)
         {
           const double* p00 = oc + NC * best[a + 4 * b];
-          Twist(p00, oc + NC * best[a + 1 + 4 * b], oc + NC * best[a + 4 * b + 4],
-            oc + NC * best[a + 5 + 4 * b], 0, 1, curv, dcurv);
+          const double* p10 = oc + NC * best[a + 1 + 4 * b];
+          const double* p01 = oc + NC * best[a + 4 * b + 4];
+          const double* p11 = oc + NC * best[a + 5 + 4 * b];
+          Twist(p00, p10, p01, p11, 0, 1, curv, dcurv);
+          const double t = 3.0 * std::fabs(p00[3] - p10[3] - p01[3] + p11[3]);
+          ddepth[0] = std::max(ddepth[0], t);
+          ddepth[1] = std::max(ddepth[1], t);
         }
       for (int dir = 0; dir < 2; ++dir)
         fn[dir] = std::min(fn[dir],
           StepCount(scale *
-              Flatness(std::sqrt(curv[dir]), dcurv[dir], w1 / w0, range, FacePixelTolerance,
-                DataTolerance),
+              FaceFlatness(std::sqrt(curv[dir]), dcurv[dir], ddepth[dir], w1 / w0, range, depth,
+                tf.GetMaxExtinction(), extinction),
             StepCap(len[dir], diag, maxSteps), true));
       const int edgeMax = *std::max_element(edgeSteps, edgeSteps + 4);
       // A flat face whose edges are single chords is one quad between its corners; otherwise
@@ -1634,20 +1775,28 @@ private:
   /**
    * Steps along a face's edge from its four control points alone (oc channels), given the
    * screen distances d between consecutive points and the larger of their two second
-   * differences (SecondDifference, curv squared), in either order with the same result: so
-   * every face meeting at the edge, in this cell or its neighbours, tessellates it alike. One
-   * step per pixel of the control polygon, or fewer where it is flat (Flatness), at least 1.
+   * differences (SecondDifference, curv squared; DepthDifference, ddepth), in either order with
+   * the same result: so every face meeting at the edge, in this cell or its neighbours,
+   * tessellates it alike (its depth tolerance from its own data, FaceFlatness). One step per
+   * pixel of the control polygon, or fewer where it is flat, at least 1.
    */
   static int EdgeSteps(const double* const pts[4], const double d[3], double curv, double dcurv,
-    double scale, double diag, int maxSteps, double range)
+    double ddepth, double scale, double diag, int maxSteps, double range,
+    const TransferFunctionTable& tf, float depthScale)
   {
     const double len = (d[0] + d[2]) + d[1];
     const double w0 = std::min(std::min(pts[0][2], pts[3][2]), std::min(pts[1][2], pts[2][2]));
     const double w1 = std::max(std::max(pts[0][2], pts[3][2]), std::max(pts[1][2], pts[2][2]));
-    return StepCount(
-      std::min(len * scale,
-        scale *
-          Flatness(std::sqrt(curv), dcurv, w1 / w0, range, FacePixelTolerance, DataTolerance)),
+    auto extinction = [&]()
+    {
+      const double s0 = std::min(std::min(pts[0][4], pts[3][4]), std::min(pts[1][4], pts[2][4]));
+      const double s1 = std::max(std::max(pts[0][4], pts[3][4]), std::max(pts[1][4], pts[2][4]));
+      return DataExtinction(tf, s0, s1, range);
+    };
+    return StepCount(std::min(len * scale,
+                       scale *
+                         FaceFlatness(std::sqrt(curv), dcurv, ddepth, w1 / w0, range, depthScale,
+                           tf.GetMaxExtinction(), extinction)),
       StepCap(len, diag, maxSteps), true);
   }
 

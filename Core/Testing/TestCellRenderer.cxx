@@ -13,6 +13,8 @@
 // - opaque depth in the middle of the slab cuts the path there;
 // - a single cell in PerLayer mode composites to alpha_voxel, with the thickness N to
 //   1 - (1 - a)^(1/N); None composites its segments at the raw opacity;
+// - a cell whose face bulges towards the viewer with a flat projection and homogeneous data
+//   (parallel view) composites to the closed form of its path length (the faces' depth term);
 // - a face shared by two cells is computed once (the second takes the first's fragments), with
 //   the image the same bit for bit, also when the store of kept faces overflows;
 // - the screen box of a cell's world box holds that of its control points, no nearer;
@@ -20,7 +22,9 @@
 //   order, also when its fragment store overflows and composites in batches;
 // - a data interval the transfer function calls transparent looks up opacity 0 and
 //   ln(1 - a) = 0 everywhere in it (double and float lookups), and only such intervals are
-//   (near the data range's ends, at large offsets, and with NaN or infinite bounds).
+//   (near the data range's ends, at large offsets, and with NaN or infinite bounds);
+// - the largest extinction over a data interval bounds every lookup in it and is the largest of
+//   the entries spanning it, for tables of any size.
 #include "bvCatmullRom.h"
 #include "bvCellRenderer.h"
 #include "bvRasterizer.h"
@@ -315,6 +319,72 @@ void TestSingleCell()
       "None: 4 segments of raw %.2f give %.4f, expected %.4f", Alpha, a,
       1.0 - std::pow(1.0 - Alpha, 4));
   }
+}
+// One cell whose top face bulges towards the viewer in a parallel view, with homogeneous data:
+// the face's projection is flat (its control points on a uniform lattice in x, y), its data
+// constant and its edges straight, so only the view depth of its inner control points tells its
+// chords from the surface (the faces' depth term). Physical mode composites to
+// 1 - (1 - a)^(z(u, v)/u) within 0.2% at every pixel of the face's inner lattice,
+// z(u, v) = H (1 + h B(u) B(v)), B = 3 u (1 - u) the sum of the two inner cubic Bernstein
+// polynomials. Within one inner step of the edges, the strips stitching the lattice to its
+// single-chord edges interpolate across that step: there the error is bounded by the surface's
+// rise over the step (under 2% here; it was 26% at the centre without the depth term).
+void TestBulgedFace()
+{
+  const double x0 = 0.1, side = 0.8, H = 0.5, h = 0.8;
+  std::vector<double> ctrl(64 * 4);
+  for (int c = 0; c < 4; ++c)
+    for (int b = 0; b < 4; ++b)
+      for (int a = 0; a < 4; ++a)
+      {
+        double* p = &ctrl[4 * (a + 4 * b + 16 * c)];
+        const bool inner = a > 0 && a < 3 && b > 0 && b < 3;
+        p[0] = x0 + side * a / 3.0;
+        p[1] = x0 + side * b / 3.0;
+        p[2] = H * (c / 3.0) * (inner ? 1.0 + h : 1.0);
+        p[3] = 0.5;
+      }
+  const int size = 96;
+  bv::Frame frame;
+  SetupTopCamera(frame, size, true);
+  bv::RenderSettings settings;
+  settings.UnitDistance = UnitDistance;
+  bv::RenderStatistics stats;
+  bv::CellRenderer renderer;
+  BV_CHECK(
+    renderer.RenderCell(ctrl.data(), Constant(Alpha), settings, frame, frame.Bounds(), stats),
+    "bulged cell");
+  int covered = 0, inner = 0, bad = 0, badInner = 0;
+  double worst = 0.0, worstInner = 0.0;
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < size; ++x)
+    {
+      const glm::dvec2 r = RayAt(true, size, x, y, 0.0);
+      const double u = (r.x - x0) / side, v = (r.y - x0) / side;
+      if (u < 0.02 || u > 0.98 || v < 0.02 || v > 0.98)
+        continue;
+      const double z = H * (1.0 + h * 9.0 * u * (1 - u) * v * (1 - v));
+      const double expect = 1.0 - std::pow(1.0 - Alpha, z / UnitDistance);
+      const double err = std::fabs(frame.Color[size_t(y) * size + x].A - expect) / expect;
+      ++covered;
+      worst = std::max(worst, err);
+      bad += err > 0.02 ? 1 : 0;
+      if (u > 0.05 && u < 0.95 && v > 0.05 && v < 0.95)
+      {
+        ++inner;
+        worstInner = std::max(worstInner, err);
+        badInner += err > 2e-3 ? 1 : 0;
+      }
+    }
+  BV_CHECK(
+    covered > 3000 && inner > 2800, "bulged face: %d covered pixels, %d inner", covered, inner);
+  BV_CHECK(badInner == 0,
+    "bulged face: %d of %d inner pixels off 1 - (1 - a)^(z/u) by more than 0.2%% (worst %.4f)",
+    badInner, inner, worstInner);
+  BV_CHECK(bad == 0, "bulged face: %d of %d pixels off by more than 2%% (worst %.4f)", bad, covered,
+    worst);
+  std::printf("bulged face: %d pixels, worst relative error %.2e (%.2e on the %d inner ones)\n",
+    covered, worst, worstInner, inner);
 }
 } // namespace
 
@@ -614,7 +684,7 @@ void TestSharedFacesStore()
       for (int ch = 0; ch < 5; ++ch)
         net[i][ch] = face + 0.01 * i + 0.1 * ch;
     bv::SharedFaces::Key k;
-    k.Set(net, true, 256, 1.0, 1.0, frame.Bounds(), frame);
+    k.Set(net, true, 256, 1.0, 0.f, 1.0, frame.Bounds(), frame);
     k.Hash = static_cast<uint64_t>(face % 5); // clusters of colliding hashes
     return k;
   };
@@ -722,9 +792,74 @@ void TestTransparent()
   BV_CHECK(!none.Transparent(0.0, 1.0), "transparent: an empty table");
 }
 
+// The largest extinction over a data interval (the faces' depth term): at least every lookup's
+// (double and float) in the interval, and exactly the largest entry of those spanning it
+// widened by one each side, for tables of every size (the query's levels of maxima); the
+// whole table's for NaN, 0 for an empty table.
+void TestMaxExtinction()
+{
+  for (const int n : { 2, 3, 7, 64, 101, 1000 })
+  {
+    auto opacity = [](double s)
+    {
+      const double a = 0.5 + 0.45 * std::sin(7.3 * s + 0.4) * std::cos(2.1 * s * s);
+      return a < 0.2 ? 0.f : float(a);
+    };
+    bv::TransferFunctionTable tf;
+    tf.Build(n, -1.0, 2.0,
+      [&](double s, float c[4])
+      {
+        c[0] = c[1] = c[2] = 1.f;
+        c[3] = opacity(s);
+      });
+    // The entries' extinctions, as the table computes them from its opacities.
+    std::vector<double> entry(n);
+    double all = 0.0;
+    for (int i = 0; i < n; ++i)
+    {
+      const double a = std::min(static_cast<double>(opacity(-1.0 + 3.0 * i / (n - 1))), 1.0 - 1e-7);
+      entry[i] = -static_cast<double>(static_cast<float>(std::log1p(-a)));
+      all = std::max(all, entry[i]);
+    }
+    int low = 0, differ = 0;
+    for (int q = 0; q < 3000; ++q)
+    {
+      const double a = -1.5 + 4.0 * ((q * 7919) % 3000) / 3000.0;
+      const double b = q % 7 == 0 ? a : a + 1.5 * ((q * 104729) % 1000) / 1000.0;
+      const double k = tf.MaxExtinction(a, b);
+      for (int j = 0; j <= 50; ++j)
+      {
+        const double s = a + (b - a) * j / 50.0;
+        float d[5], f[5];
+        tf.Lookup(s, d);
+        tf.Lookup(static_cast<float>(s), f);
+        low += -d[4] > k * (1 + 1e-6) || -f[4] > k * (1 + 1e-6);
+      }
+      const double last = n - 1;
+      const double scale = (n - 1) / 3.0; // the table's, the same rounding
+      const double x0 = std::min(std::max((a + 1.0) * scale, 0.0), last);
+      const double x1 = std::min(std::max((b + 1.0) * scale, 0.0), last);
+      double brute = 0.0;
+      for (int i = std::max(int(x0) - 1, 0); i <= std::min(int(x1) + 2, n - 1); ++i)
+        brute = std::max(brute, entry[i]);
+      differ += k != brute;
+    }
+    BV_CHECK(low == 0, "max extinction (%d entries): %d lookups above it", n, low);
+    BV_CHECK(
+      differ == 0, "max extinction (%d entries): %d intervals off the entries' maximum", n, differ);
+    BV_CHECK(tf.GetMaxExtinction() == all && tf.MaxExtinction(std::nan(""), 0.0) == all,
+      "max extinction (%d entries): the whole table's %g, %g, expected %g", n,
+      tf.GetMaxExtinction(), tf.MaxExtinction(std::nan(""), 0.0), all);
+  }
+  bv::TransferFunctionTable none;
+  BV_CHECK(none.MaxExtinction(0.0, 1.0) == 0.0 && none.GetMaxExtinction() == 0.0,
+    "max extinction of an empty table");
+}
+
 int main()
 {
   TestTransparent();
+  TestMaxExtinction();
   TestBoxBounds();
   TestSharedFacesStore();
   TestSharedFaces();
@@ -743,5 +878,6 @@ int main()
     for (double fovy : { 0.05, 0.0005 })
       TestPhysicalSlab(false, false, fovy, maxSteps);
   TestSingleCell();
+  TestBulgedFace();
   return BV_TEST_RESULT();
 }
