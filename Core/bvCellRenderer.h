@@ -16,7 +16,8 @@
  * - step counts per axis from the projected length of the control polygons (an upper bound on
  *   the curves' screen length by the convex hull) times the step scale, or fewer where the
  *   cell is flat: the count keeping chords within tolerance of the curves (Flatness: Wang's
- *   bound on second differences in pixels and in data, and the clip w's variation), when
+ *   bound on second differences in pixels and in data, and the clip w's variation; the faces
+ *   in view depth too, FaceFlatness), when
  *   smaller; a face's edges take their own counts and are stitched to its lattice, so that
  *   faces meeting at an edge agree on it (RenderFace); the sheet count also follows the data's
  * variation across the sheets, so a cell seen along w keeps its depth resolution; the counts are
@@ -96,6 +97,8 @@ public:
   template <typename Sampler>
   void Build(int n, double lo, double hi, Sampler&& rgba)
   {
+    static std::atomic<uint64_t> serials{ 0 };
+    this->Serial = ++serials;
     n = std::max(n, 2);
     if (!(hi > lo))
       hi = lo + 1.0;
@@ -173,11 +176,14 @@ public:
   double GetRangeMin() const { return this->Lo; }
   /// The table's largest extinction (MaxExtinction over its whole range).
   double GetMaxExtinction() const { return this->MaxAll; }
+  /// A number no other Build in this process has given (0 before the first): faces kept by a
+  /// CellRenderer are given back under the table they were computed with only.
+  uint64_t GetSerial() const { return this->Serial; }
   /**
    * The largest extinction -ln(1 - a) any lookup (double or float) of a value in [lo, hi]
    * gives: the interpolation is linear between entries, so the largest of the entries
-   * spanning the interval, widened by one entry each side (as Transparent). The whole table's
-   * for NaN bounds; 0 for an empty table.
+   * spanning the interval, widened by the float lookup's rounding and by one entry each side
+   * (as Transparent). The whole table's for NaN or reversed bounds; 0 for an empty table.
    */
   double MaxExtinction(double lo, double hi) const
   {
@@ -185,7 +191,10 @@ public:
     if (n < 2)
       return 0.0;
     const double last = n - 1;
-    double x0 = (lo - this->Lo) * this->Scale, x1 = (hi - this->Lo) * this->Scale;
+    auto size = [](double x) { return std::isfinite(x) ? std::fabs(x) : 0.0; };
+    const double round = 4.0 * std::numeric_limits<float>::epsilon() *
+      std::max({ size(lo), size(hi), std::fabs(this->Lo), std::fabs(this->Hi) });
+    double x0 = (lo - round - this->Lo) * this->Scale, x1 = (hi + round - this->Lo) * this->Scale;
     if (!(x0 <= x1))
     {
       x0 = 0.0;
@@ -225,6 +234,7 @@ private:
   std::vector<int> Visible; // entries [0, i) of opacity > 0, for Transparent
   std::vector<float> Extinction; // -ln(1 - a) maxima over 2^l entries, level by level
   double Lo = 0.0, Hi = 1.0, Scale = 1.0, MaxAll = 0.0;
+  uint64_t Serial = 0;
   float LoF = 0.f, ScaleF = 1.f;
   int Entries = 0;
 };
@@ -346,7 +356,9 @@ struct FaceFragment
 /**
  * What, besides the face itself, decides its step counts and fragments in both keys below: the
  * cell's step cap, whether it lies in front of the near plane, its flatness range (< 0 without),
- * the step scale and the rectangle.
+ * the depth scale of the faces' depth term (CellRenderer::FaceDepthScale), the step scale and
+ * the rectangle; and the transfer function table, whose extinction the depth term reads (not
+ * in the keys: a CellRenderer forgets its kept faces when the table is built anew).
  */
 struct FaceContext
 {
@@ -667,7 +679,8 @@ public:
    * NotShared for a face on the boundary (no second cell: not kept), UnknownFace to key it by
    * its net (SharedFaces). Faces kept by id are told apart across frames by the frame's Serial
    * only: set a frame up (Frame::Setup) for each new camera or new cells, or Reset SharedById
-   * (a Frame never set up, Serial 0, has its ids ignored).
+   * (a Frame never set up, Serial 0, has its ids ignored). A table built anew (its Serial)
+   * forgets both stores.
    */
   bool RenderCell(const double* ctrl, const TransferFunctionTable& tf,
     const RenderSettings& settings, Frame& frame, const PixelRect& rect, RenderStatistics& stats,
@@ -678,6 +691,14 @@ public:
     {
       ++stats.Culled;
       return true;
+    }
+    // A face's step counts depend on the table (the depth term's extinction), which the kept
+    // faces' keys do not hold: a new table forgets them.
+    if (tf.GetSerial() != this->TableSerial)
+    {
+      this->Shared.Reset();
+      this->SharedById.Reset();
+      this->TableSerial = tf.GetSerial();
     }
     // 1-2. Control points to clip space and view depth; screen bounds.
     double cp[64 * NC];
@@ -1416,7 +1437,12 @@ private:
     if (settings.Opacity != OpacityMode::Physical || !(settings.UnitDistance > 0.0))
       return 0.f;
     const double scale = DepthTolerance * settings.UnitDistance / frame.MaxRayFactor;
-    return std::isfinite(scale) ? static_cast<float>(scale) : 0.f;
+    if (!(scale > 0.0))
+      return 0.f;
+    // Within float's range: a tiny unit distance keeps the term (the tightest tolerance).
+    return static_cast<float>(
+      std::min(std::max(scale, static_cast<double>(std::numeric_limits<float>::denorm_min())),
+        static_cast<double>(std::numeric_limits<float>::max())));
   }
 
   /**
@@ -1497,14 +1523,14 @@ private:
    * a pixel). With flatness the lattice takes fewer steps where the face is flat (its rows'
    * second differences and twists in screen position, data and view depth: FaceFlatness;
    * depth, FaceDepthScale, 0 for no depth term), and each edge its own count from its
-   * four control points alone (EdgeSteps): the edge's vertices are then the same bit for bit in
-   * every face meeting there, in this cell and its neighbours, and strips stitch them to the
-   * lattice's inner vertices (ZipEdge), so the cell's faces are watertight. (Tried and
-   * dropped: lattices by flatness from each face alone leave a cell's edges disagreeing, 2
-   * pixels in 3364 of the slab tests off their closed form by up to 20% at 0.02 pixels of chord
-   * error; counts per cell along each axis make a cell's edges agree but not a face shared by
-   * two cells, and a face seen edge-on turns any difference of its two tessellations into a
-   * large one in depth: 45 pixels in 3364 off by up to 8%.) A flat face whose edges are single
+   * four control points alone, with what the whole frame shares (EdgeSteps): the edge's vertices
+   * are then the same bit for bit in every face meeting there, in this cell and its neighbours, and
+   * strips stitch them to the lattice's inner vertices (ZipEdge), so the cell's faces are
+   * watertight. (Tried and dropped: lattices by flatness from each face alone leave a cell's edges
+   * disagreeing, 2 pixels in 3364 of the slab tests off their closed form by up to 20% at 0.02
+   * pixels of chord error; counts per cell along each axis make a cell's edges agree but not a face
+   * shared by two cells, and a face seen edge-on turns any difference of its two tessellations into
+   * a large one in depth: 45 pixels in 3364 off by up to 8%.) A flat face whose edges are single
    * chords is one quad.
    * A lattice of more than TileSteps steps along a direction (in front of the near plane) is
    * tessellated in tiles, and tiles whose
@@ -1773,7 +1799,8 @@ private:
   static constexpr int EdgeStride[4] = { 1, 1, 4, 4 };
 
   /**
-   * Steps along a face's edge from its four control points alone (oc channels), given the
+   * Steps along a face's edge from its four control points alone (oc channels) and what the
+   * whole frame shares (the range, scales, step cap and the table tf), given the
    * screen distances d between consecutive points and the larger of their two second
    * differences (SecondDifference, curv squared; DepthDifference, ddepth), in either order with
    * the same result: so every face meeting at the edge, in this cell or its neighbours,
@@ -2131,6 +2158,7 @@ public:
   long long EmptyFaces = 0;
 
 private:
+  uint64_t TableSerial = 0; // the table the kept faces were computed with
   ForwardDifferencer FD;
   std::vector<double> Sheet;
   std::vector<double> Bases[2];

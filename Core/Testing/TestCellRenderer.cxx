@@ -16,7 +16,8 @@
 // - a cell whose face bulges towards the viewer with a flat projection and homogeneous data
 //   (parallel view) composites to the closed form of its path length (the faces' depth term);
 // - a face shared by two cells is computed once (the second takes the first's fragments), with
-//   the image the same bit for bit, also when the store of kept faces overflows;
+//   the image the same bit for bit, also when the store of kept faces overflows, and not given
+//   back under another transfer function;
 // - the screen box of a cell's world box holds that of its control points, no nearer;
 // - deferred mode (visibility cycles) gives the direct image bit for bit on cells already in
 //   order, also when its fragment store overflows and composites in batches;
@@ -537,6 +538,38 @@ void TestSharedFacesAcrossFrames()
     fresh.SharedById.Hits);
 }
 
+// Faces kept under one transfer function are not given back under another: the depth term
+// makes a face's step counts depend on the table's extinction, which the faces' keys do not
+// hold (a renderer forgets its kept faces when the table is built anew). The faces keyed by
+// their nets, kept by the top layer under a nearly transparent table and the slab then
+// rendered under a nearly opaque one: the same image bit for bit as a fresh renderer's.
+void TestSharedFacesNewTable()
+{
+  auto node = [](int i, int j, int k, int ch)
+  { return ch < 3 ? bvtest::SlabNode(i, j, k, ch) : bvtest::SlabNode(i, j, k, 0); };
+  bv::RenderSettings settings;
+  settings.UnitDistance = UnitDistance;
+  bv::RenderStatistics stats;
+  bv::CellRenderer reused, fresh;
+  bv::Frame first, second, alone;
+  SetupTopCamera(first, 96, false);
+  RenderSlabCells(reused, node, Ramp(0.3f, 0.001f), settings, first, stats, false, false, 1);
+  SetupTopCamera(second, 96, false);
+  SetupTopCamera(alone, 96, false);
+  const bv::TransferFunctionTable opaque = Ramp(0.3f, 0.9f);
+  RenderSlabCells(reused, node, opaque, settings, second, stats);
+  RenderSlabCells(fresh, node, opaque, settings, alone, stats);
+  int differ = 0;
+  for (size_t i = 0; i < alone.Color.size(); ++i)
+  {
+    const bv::Pixel& a = alone.Color[i];
+    const bv::Pixel& b = second.Color[i];
+    differ += a.R != b.R || a.G != b.G || a.B != b.B || a.A != b.A;
+  }
+  BV_CHECK(differ == 0, "faces kept under another transfer function: %d pixels differ", differ);
+  BV_CHECK(fresh.Shared.Hits > 0, "no face shared by its net");
+}
+
 // Early termination: in a nearly opaque slab, pixels stop taking segments once saturated
 // (the cells behind are culled or their segments hidden), and stay below full opacity.
 void TestEarlyTermination()
@@ -793,64 +826,80 @@ void TestTransparent()
 }
 
 // The largest extinction over a data interval (the faces' depth term): at least every lookup's
-// (double and float) in the interval, and exactly the largest entry of those spanning it
-// widened by one each side, for tables of every size (the query's levels of maxima); the
-// whole table's for NaN, 0 for an empty table.
+// (double and float) in the interval, at most the largest entry within two entries of it and at
+// least the largest entry inside it, for tables of every size (the query's levels of maxima),
+// also far from the origin (float's rounding there spans entries); the whole table's for NaN
+// or reversed bounds, 0 for an empty table.
 void TestMaxExtinction()
 {
-  for (const int n : { 2, 3, 7, 64, 101, 1000 })
-  {
-    auto opacity = [](double s)
+  for (const double offset : { 0.0, 1e6 })
+    for (const int n : { 2, 3, 7, 64, 65, 101, 1000, 1024, 1025 })
     {
-      const double a = 0.5 + 0.45 * std::sin(7.3 * s + 0.4) * std::cos(2.1 * s * s);
-      return a < 0.2 ? 0.f : float(a);
-    };
-    bv::TransferFunctionTable tf;
-    tf.Build(n, -1.0, 2.0,
-      [&](double s, float c[4])
+      const double lo = offset - 1.0, span = 3.0;
+      auto opacity = [offset](double s)
       {
-        c[0] = c[1] = c[2] = 1.f;
-        c[3] = opacity(s);
-      });
-    // The entries' extinctions, as the table computes them from its opacities.
-    std::vector<double> entry(n);
-    double all = 0.0;
-    for (int i = 0; i < n; ++i)
-    {
-      const double a = std::min(static_cast<double>(opacity(-1.0 + 3.0 * i / (n - 1))), 1.0 - 1e-7);
-      entry[i] = -static_cast<double>(static_cast<float>(std::log1p(-a)));
-      all = std::max(all, entry[i]);
-    }
-    int low = 0, differ = 0;
-    for (int q = 0; q < 3000; ++q)
-    {
-      const double a = -1.5 + 4.0 * ((q * 7919) % 3000) / 3000.0;
-      const double b = q % 7 == 0 ? a : a + 1.5 * ((q * 104729) % 1000) / 1000.0;
-      const double k = tf.MaxExtinction(a, b);
-      for (int j = 0; j <= 50; ++j)
+        const double x = s - offset;
+        const double a = 0.5 + 0.45 * std::sin(7.3 * x + 0.4) * std::cos(2.1 * x * x);
+        return a < 0.2 ? 0.f : float(a);
+      };
+      bv::TransferFunctionTable tf;
+      tf.Build(n, lo, lo + span,
+        [&](double s, float c[4])
+        {
+          c[0] = c[1] = c[2] = 1.f;
+          c[3] = opacity(s);
+        });
+      // The entries' extinctions, as the table computes them from its opacities.
+      std::vector<double> entry(n);
+      double all = 0.0;
+      for (int i = 0; i < n; ++i)
       {
-        const double s = a + (b - a) * j / 50.0;
-        float d[5], f[5];
-        tf.Lookup(s, d);
-        tf.Lookup(static_cast<float>(s), f);
-        low += -d[4] > k * (1 + 1e-6) || -f[4] > k * (1 + 1e-6);
+        const double a =
+          std::min(static_cast<double>(opacity(lo + span * i / (n - 1))), 1.0 - 1e-7);
+        entry[i] = -static_cast<double>(static_cast<float>(std::log1p(-a)));
+        all = std::max(all, entry[i]);
       }
-      const double last = n - 1;
-      const double scale = (n - 1) / 3.0; // the table's, the same rounding
-      const double x0 = std::min(std::max((a + 1.0) * scale, 0.0), last);
-      const double x1 = std::min(std::max((b + 1.0) * scale, 0.0), last);
-      double brute = 0.0;
-      for (int i = std::max(int(x0) - 1, 0); i <= std::min(int(x1) + 2, n - 1); ++i)
-        brute = std::max(brute, entry[i]);
-      differ += k != brute;
+      auto largest = [&](double i0, double i1)
+      {
+        double m = 0.0;
+        for (int i = std::max(static_cast<int>(std::ceil(i0)), 0);
+             i <= std::min(static_cast<int>(std::floor(i1)), n - 1); ++i)
+          m = std::max(m, entry[i]);
+        return m;
+      };
+      int low = 0, loose = 0;
+      for (int q = 0; q < 3000; ++q)
+      {
+        const double a = lo - 0.5 + 4.0 * ((q * 7919) % 3000) / 3000.0;
+        const double b = q % 7 == 0 ? a : a + 1.5 * ((q * 104729) % 1000) / 1000.0;
+        const double k = tf.MaxExtinction(a, b);
+        for (int j = 0; j <= 50; ++j)
+        {
+          const double v = a + (b - a) * j / 50.0;
+          float d[5], f[5];
+          tf.Lookup(v, d);
+          tf.Lookup(static_cast<float>(v), f);
+          low += -d[4] > k * (1 + 1e-6) || -f[4] > k * (1 + 1e-6);
+        }
+        if (offset == 0.0)
+        {
+          // In entries: within two entries of the interval, and no less than inside it.
+          const double x0 = (a - lo) * (n - 1) / span, x1 = (b - lo) * (n - 1) / span;
+          const double last = n - 1;
+          const double c0 = std::min(std::max(x0, 0.0), last),
+                       c1 = std::min(std::max(x1, 0.0), last);
+          loose += k > largest(std::floor(c0) - 2, std::ceil(c1) + 2) || k < largest(c0, c1);
+        }
+      }
+      BV_CHECK(low == 0, "max extinction (%d entries at %g): %d lookups above it", n, offset, low);
+      BV_CHECK(loose == 0, "max extinction (%d entries): %d intervals off the entries around them",
+        n, loose);
+      const double inf = std::numeric_limits<double>::infinity();
+      BV_CHECK(tf.GetMaxExtinction() == all && tf.MaxExtinction(std::nan(""), lo) == all &&
+          tf.MaxExtinction(lo + 2.0, lo + 1.0) == all && tf.MaxExtinction(-inf, inf) == all,
+        "max extinction (%d entries at %g): the whole table's %g, expected %g", n, offset,
+        tf.GetMaxExtinction(), all);
     }
-    BV_CHECK(low == 0, "max extinction (%d entries): %d lookups above it", n, low);
-    BV_CHECK(
-      differ == 0, "max extinction (%d entries): %d intervals off the entries' maximum", n, differ);
-    BV_CHECK(tf.GetMaxExtinction() == all && tf.MaxExtinction(std::nan(""), 0.0) == all,
-      "max extinction (%d entries): the whole table's %g, %g, expected %g", n,
-      tf.GetMaxExtinction(), tf.MaxExtinction(std::nan(""), 0.0), all);
-  }
   bv::TransferFunctionTable none;
   BV_CHECK(none.MaxExtinction(0.0, 1.0) == 0.0 && none.GetMaxExtinction() == 0.0,
     "max extinction of an empty table");
@@ -864,6 +913,7 @@ int main()
   TestSharedFacesStore();
   TestSharedFaces();
   TestSharedFacesAcrossFrames();
+  TestSharedFacesNewTable();
   TestSharedFacesOriented();
   TestDeferred();
   TestEarlyTermination();
