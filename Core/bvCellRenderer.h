@@ -155,18 +155,9 @@ public:
    */
   bool Transparent(double lo, double hi) const
   {
-    if (this->Entries < 2 || !(lo <= hi))
+    int i0 = 0, i1 = 0;
+    if (this->Entries < 2 || !(lo <= hi) || !this->EntrySpan(lo, hi, i0, i1))
       return false;
-    auto size = [](double x) { return std::isfinite(x) ? std::fabs(x) : 0.0; };
-    const double round = 4.0 * std::numeric_limits<float>::epsilon() *
-      std::max({ size(lo), size(hi), std::fabs(this->Lo), std::fabs(this->Hi) });
-    const double last = this->Entries - 1;
-    const double x0 = std::min(std::max((lo - round - this->Lo) * this->Scale, 0.0), last);
-    const double x1 = std::min(std::max((hi + round - this->Lo) * this->Scale, 0.0), last);
-    if (!(x0 <= x1))
-      return false;
-    const int i0 = std::max(static_cast<int>(x0) - 1, 0);
-    const int i1 = std::min(static_cast<int>(x1) + 2, this->Entries - 1);
     return this->Visible[i1 + 1] == this->Visible[i0];
   }
   /// out = r, g, b, a, ln(1 - a) at s.
@@ -190,20 +181,12 @@ public:
     const int n = this->Entries;
     if (n < 2)
       return 0.0;
-    const double last = n - 1;
-    auto size = [](double x) { return std::isfinite(x) ? std::fabs(x) : 0.0; };
-    const double round = 4.0 * std::numeric_limits<float>::epsilon() *
-      std::max({ size(lo), size(hi), std::fabs(this->Lo), std::fabs(this->Hi) });
-    double x0 = (lo - round - this->Lo) * this->Scale, x1 = (hi + round - this->Lo) * this->Scale;
-    if (!(x0 <= x1))
+    int i0 = 0, i1 = n - 1;
+    if (!(lo <= hi) || !this->EntrySpan(lo, hi, i0, i1))
     {
-      x0 = 0.0;
-      x1 = last;
+      i0 = 0;
+      i1 = n - 1;
     }
-    x0 = std::min(std::max(x0, 0.0), last);
-    x1 = std::min(std::max(x1, 0.0), last);
-    const int i0 = std::max(static_cast<int>(x0) - 1, 0);
-    const int i1 = std::min(static_cast<int>(x1) + 2, n - 1);
     int l = 0;
     while ((2 << l) <= i1 - i0 + 1)
       ++l;
@@ -215,6 +198,24 @@ public:
   bool Empty() const { return this->Entries < 2; }
 
 private:
+  /// The entries [i0, i1] whose interpolation any lookup (double or float) of a value in
+  /// [lo, hi] reads: the interval widened by the float lookup's rounding (of the value and of
+  /// the table's origin), clamped to the table and widened by one entry each side. False (i0,
+  /// i1 unset) where the clamped interval is empty or NaN. Entries >= 2.
+  bool EntrySpan(double lo, double hi, int& i0, int& i1) const
+  {
+    auto size = [](double x) { return std::isfinite(x) ? std::fabs(x) : 0.0; };
+    const double round = 4.0 * std::numeric_limits<float>::epsilon() *
+      std::max({ size(lo), size(hi), std::fabs(this->Lo), std::fabs(this->Hi) });
+    const double last = this->Entries - 1;
+    const double x0 = std::min(std::max((lo - round - this->Lo) * this->Scale, 0.0), last);
+    const double x1 = std::min(std::max((hi + round - this->Lo) * this->Scale, 0.0), last);
+    if (!(x0 <= x1))
+      return false;
+    i0 = std::max(static_cast<int>(x0) - 1, 0);
+    i1 = std::min(static_cast<int>(x1) + 2, this->Entries - 1);
+    return true;
+  }
   /// The table at x, in entries from its start (computed in T).
   template <typename T>
   void LookupAt(T x, float out[5]) const

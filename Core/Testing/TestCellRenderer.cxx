@@ -51,6 +51,25 @@ double Node(int i, int j, int k, int ch)
   return ch < 3 ? bvtest::SlabNode(i, j, k, ch) : 0.5;
 }
 
+// The shared slab with its x as the scalar (a colour ramp across it).
+double SlabXNode(int i, int j, int k, int ch)
+{
+  return bvtest::SlabNode(i, j, k, ch < 3 ? ch : 0);
+}
+
+// Pixels of two frames of the same size whose colour or opacity differ in any bit.
+int PixelsDiffering(const bv::Frame& x, const bv::Frame& y)
+{
+  int differ = 0;
+  for (size_t i = 0; i < x.Color.size(); ++i)
+  {
+    const bv::Pixel& a = x.Color[i];
+    const bv::Pixel& b = y.Color[i];
+    differ += a.R != b.R || a.G != b.G || a.B != b.B || a.A != b.A;
+  }
+  return differ;
+}
+
 // World (x, y) of pixel (px, py)'s ray at height z.
 glm::dvec2 RayAt(bool parallel, int size, int px, int py, double z, double fovy = Fovy)
 {
@@ -396,8 +415,6 @@ void TestBulgedFace()
 void TestSharedFaces()
 {
   const bv::TransferFunctionTable tf = Ramp(0.3f, 0.4f);
-  auto node = [](int i, int j, int k, int ch)
-  { return ch < 3 ? bvtest::SlabNode(i, j, k, ch) : bvtest::SlabNode(i, j, k, 0); };
   constexpr int Modes = 10;
   bv::Frame frames[Modes];
   long long hits[Modes] = {}, idHits[Modes] = {}, empty[Modes] = {};
@@ -419,7 +436,7 @@ void TestSharedFaces()
       renderer.SharedById.MaxFragments = renderer.Shared.MaxFragments;
     }
     bv::RenderStatistics stats;
-    RenderSlabCells(renderer, node, tf, settings, frames[mode], stats, false,
+    RenderSlabCells(renderer, SlabXNode, tf, settings, frames[mode], stats, false,
       (mode > 3 && mode < 7) || mode == 9);
     hits[mode] = renderer.Shared.Hits;
     idHits[mode] = renderer.SharedById.Hits;
@@ -430,13 +447,7 @@ void TestSharedFaces()
     if (mode == 7)
       continue;
     const bv::Frame& none = frames[mode < 7 ? 0 : 7];
-    int differ = 0;
-    for (size_t i = 0; i < none.Color.size(); ++i)
-    {
-      const bv::Pixel& a = none.Color[i];
-      const bv::Pixel& b = frames[mode].Color[i];
-      differ += a.R != b.R || a.G != b.G || a.B != b.B || a.A != b.A;
-    }
+    const int differ = PixelsDiffering(none, frames[mode]);
     BV_CHECK(differ == 0, "shared faces (store %d): %d pixels differ", mode, differ);
   }
   // The slab's 4 x 4 x 4 cells share 144 faces; rendered layer by layer, each is given back
@@ -471,8 +482,6 @@ void TestSharedFaces()
 void TestSharedFacesOriented()
 {
   const bv::TransferFunctionTable tf = Ramp(0.3f, 0.4f);
-  auto node = [](int i, int j, int k, int ch)
-  { return ch < 3 ? bvtest::SlabNode(i, j, k, ch) : bvtest::SlabNode(i, j, k, 0); };
   const glm::dvec3 centre(0.5, 0.5, 0.4);
   const glm::dvec3 eyes[3] = { { 3.5, 0.5, 0.4 }, { 0.5, -2.5, 0.6 }, { 2.6, -1.9, 2.2 } };
   for (int e = 0; e < 3; ++e)
@@ -489,17 +498,11 @@ void TestSharedFacesOriented()
       settings.ShareFaces = mode == 1;
       bv::CellRenderer renderer;
       bv::RenderStatistics stats;
-      RenderSlabCells(renderer, node, tf, settings, frames[mode], stats, false, mode == 1);
+      RenderSlabCells(renderer, SlabXNode, tf, settings, frames[mode], stats, false, mode == 1);
       if (mode == 1)
         idHits = renderer.SharedById.Hits;
     }
-    int differ = 0;
-    for (size_t i = 0; i < frames[0].Color.size(); ++i)
-    {
-      const bv::Pixel& a = frames[0].Color[i];
-      const bv::Pixel& b = frames[1].Color[i];
-      differ += a.R != b.R || a.G != b.G || a.B != b.B || a.A != b.A;
-    }
+    const int differ = PixelsDiffering(frames[0], frames[1]);
     BV_CHECK(differ == 0 && idHits > 72,
       "view %d: faces shared by id: %d pixels differ (%lld faces)", e, differ, idHits);
   }
@@ -510,8 +513,6 @@ void TestSharedFacesOriented()
 void TestSharedFacesAcrossFrames()
 {
   const bv::TransferFunctionTable tf = Ramp(0.3f, 0.4f);
-  auto node = [](int i, int j, int k, int ch)
-  { return ch < 3 ? bvtest::SlabNode(i, j, k, ch) : bvtest::SlabNode(i, j, k, 0); };
   bv::RenderSettings settings;
   settings.UnitDistance = UnitDistance;
   bv::RenderStatistics stats;
@@ -519,19 +520,13 @@ void TestSharedFacesAcrossFrames()
   bv::Frame first, second, alone;
   SetupTopCamera(first, 96, false);
   // The top layer only: the faces to the layer below stay kept.
-  RenderSlabCells(reused, node, tf, settings, first, stats, false, true, 1);
+  RenderSlabCells(reused, SlabXNode, tf, settings, first, stats, false, true, 1);
   SetupTopCamera(second, 96, false, bvtest::Fovy * 0.9);
   SetupTopCamera(alone, 96, false, bvtest::Fovy * 0.9);
   const long long before = reused.SharedById.Hits;
-  RenderSlabCells(reused, node, tf, settings, second, stats, false, true);
-  RenderSlabCells(fresh, node, tf, settings, alone, stats, false, true);
-  int differ = 0;
-  for (size_t i = 0; i < alone.Color.size(); ++i)
-  {
-    const bv::Pixel& a = alone.Color[i];
-    const bv::Pixel& b = second.Color[i];
-    differ += a.R != b.R || a.G != b.G || a.B != b.B || a.A != b.A;
-  }
+  RenderSlabCells(reused, SlabXNode, tf, settings, second, stats, false, true);
+  RenderSlabCells(fresh, SlabXNode, tf, settings, alone, stats, false, true);
+  const int differ = PixelsDiffering(alone, second);
   BV_CHECK(differ == 0, "faces kept in the frame before: %d pixels differ", differ);
   BV_CHECK(reused.SharedById.Hits - before == fresh.SharedById.Hits && fresh.SharedById.Hits > 0,
     "faces shared in the second frame: %lld, alone %lld", reused.SharedById.Hits - before,
@@ -545,27 +540,19 @@ void TestSharedFacesAcrossFrames()
 // rendered under a nearly opaque one: the same image bit for bit as a fresh renderer's.
 void TestSharedFacesNewTable()
 {
-  auto node = [](int i, int j, int k, int ch)
-  { return ch < 3 ? bvtest::SlabNode(i, j, k, ch) : bvtest::SlabNode(i, j, k, 0); };
   bv::RenderSettings settings;
   settings.UnitDistance = UnitDistance;
   bv::RenderStatistics stats;
   bv::CellRenderer reused, fresh;
   bv::Frame first, second, alone;
   SetupTopCamera(first, 96, false);
-  RenderSlabCells(reused, node, Ramp(0.3f, 0.001f), settings, first, stats, false, false, 1);
+  RenderSlabCells(reused, SlabXNode, Ramp(0.3f, 0.001f), settings, first, stats, false, false, 1);
   SetupTopCamera(second, 96, false);
   SetupTopCamera(alone, 96, false);
   const bv::TransferFunctionTable opaque = Ramp(0.3f, 0.9f);
-  RenderSlabCells(reused, node, opaque, settings, second, stats);
-  RenderSlabCells(fresh, node, opaque, settings, alone, stats);
-  int differ = 0;
-  for (size_t i = 0; i < alone.Color.size(); ++i)
-  {
-    const bv::Pixel& a = alone.Color[i];
-    const bv::Pixel& b = second.Color[i];
-    differ += a.R != b.R || a.G != b.G || a.B != b.B || a.A != b.A;
-  }
+  RenderSlabCells(reused, SlabXNode, opaque, settings, second, stats);
+  RenderSlabCells(fresh, SlabXNode, opaque, settings, alone, stats);
+  const int differ = PixelsDiffering(alone, second);
   BV_CHECK(differ == 0, "faces kept under another transfer function: %d pixels differ", differ);
   BV_CHECK(fresh.Shared.Hits > 0, "no face shared by its net");
 }
