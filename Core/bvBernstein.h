@@ -118,6 +118,14 @@ inline int AxisIndex(int axis, int i, int j, int k)
   }
 }
 
+/// AxisIndex(axis, i, j, k) as i * strides[0] + j * strides[1] + k * strides[2].
+inline void AxisStrides(int axis, int strides[3])
+{
+  strides[0] = axis == 0 ? 1 : (axis == 1 ? 4 : 16);
+  strides[1] = axis == 0 ? 4 : 1;
+  strides[2] = axis == 2 ? 4 : 16;
+}
+
 /**
  * de Casteljau subdivision of one cubic at parameter t: `lower` covers [0, t] and `upper`
  * [t, 1], each reparametrised to [0, 1]. p may alias neither output.

@@ -733,14 +733,18 @@ public:
     // 4. Step counts.
     double screenLen[3] = { 0, 0, 0 }, dataVar = 0.0;
     for (int axis = 0; axis < 3; ++axis)
+    {
+      int st[3];
+      AxisStrides(axis, st);
       for (int j = 0; j < 4; ++j)
         for (int k = 0; k < 4; ++k)
         {
           double s = 0.0, dv = 0.0;
+          const double* row = oc + NC * (j * st[1] + k * st[2]);
           for (int i = 0; i < 3; ++i)
           {
-            const double* a = oc + NC * AxisIndex(axis, i, j, k);
-            const double* b = oc + NC * AxisIndex(axis, i + 1, j, k);
+            const double* a = row + NC * i * st[0];
+            const double* b = a + NC * st[0];
             if (allInFront)
               s += ScreenDistance(a, b);
             dv += std::fabs(b[4] - a[4]);
@@ -749,6 +753,7 @@ public:
           if (axis == 2)
             dataVar = std::max(dataVar, dv);
         }
+    }
     const double scale = settings.StepScale > 0.0 ? settings.StepScale : 1.0;
     // A cell reaching behind the near plane has no bounded projection: it gets the maximum,
     // itself bounded by the image (half its larger side, at least 8), so that a camera inside
@@ -771,15 +776,18 @@ public:
     {
       double curv[3] = { 0, 0, 0 }, dcurv[3] = { 0, 0, 0 }, w0 = 1e300, w1 = 0.0;
       for (int axis = 0; axis < 3; ++axis)
+      {
+        int st[3];
+        AxisStrides(axis, st);
+        const int step = NC * st[0];
         for (int j = 0; j < 4; ++j)
           for (int k = 0; k < 4; ++k)
-            for (int i = 0; i < 2; ++i)
-            {
-              const double* a = oc + NC * AxisIndex(axis, i, j, k);
-              const double* b = oc + NC * AxisIndex(axis, i + 1, j, k);
-              const double* c = oc + NC * AxisIndex(axis, i + 2, j, k);
-              SecondDifference(a, b, c, curv[axis], dcurv[axis]);
-            }
+          {
+            const double* a = oc + NC * (j * st[1] + k * st[2]);
+            SecondDifference(a, a + step, a + 2 * step, curv[axis], dcurv[axis]);
+            SecondDifference(a + step, a + 2 * step, a + 3 * step, curv[axis], dcurv[axis]);
+          }
+      }
       // The twists of the (u, v) nets: a sheet's quads are split into triangles.
       for (int k = 0; k < 4; ++k)
         for (int j = 0; j < 3; ++j)

@@ -165,19 +165,31 @@ private:
 inline void PermuteSolid(
   const double* src, int nc, const int axes[3], const bool flip[3], double* out)
 {
+  // The source index of (a, b, c) is first + a s[0] + b s[1] + c s[2]: a reversed axis starts
+  // at its far end and steps back (a per-cell copy: no index arithmetic per point).
+  const int axisStride[3] = { 1, 4, 16 };
+  int s[3], first = 0;
+  for (int n = 0; n < 3; ++n)
+  {
+    s[n] = axisStride[axes[n]];
+    if (flip[n])
+    {
+      first += 3 * s[n];
+      s[n] = -s[n];
+    }
+  }
+  double* o = out;
   for (int c = 0; c < 4; ++c)
     for (int b = 0; b < 4; ++b)
-      for (int a = 0; a < 4; ++a)
+    {
+      const double* row = src + static_cast<ptrdiff_t>(first + b * s[1] + c * s[2]) * nc;
+      for (int a = 0; a < 4; ++a, o += nc)
       {
-        int idx[3];
-        const int abc[3] = { a, b, c };
-        for (int n = 0; n < 3; ++n)
-          idx[axes[n]] = flip[n] ? 3 - abc[n] : abc[n];
-        const double* s = src + (idx[0] + 4 * idx[1] + 16 * idx[2]) * nc;
-        double* o = out + (a + 4 * b + 16 * c) * nc;
+        const double* p = row + static_cast<ptrdiff_t>(a * s[0]) * nc;
         for (int ch = 0; ch < nc; ++ch)
-          o[ch] = s[ch];
+          o[ch] = p[ch];
       }
+    }
 }
 
 } // namespace bv

@@ -253,6 +253,42 @@ bool vtkBezierVolumeGridNodes::InitializeReferences(
 }
 
 //------------------------------------------------------------------------------
+namespace
+{
+// A cell's 4 x 4 x 4 node window (4 channels) from direct arrays: coordinates of xyzStride
+// components per tuple, the scalar at scalar[p * scalarStride] (the component already added);
+// invalid nodes are zeros, as GatherNode's path leaves them.
+template <typename C, typename S>
+void GatherWindow(const C* xyz, int xyzStride, const S* scalar, int scalarStride,
+  const uint8_t* nodeValid, vtkIdType first, vtkIdType sj, vtkIdType sk, double* window,
+  uint8_t* valid)
+{
+  for (int c = 0; c < 4; ++c)
+    for (int b = 0; b < 4; ++b)
+    {
+      const vtkIdType row = first + sj * b + sk * c;
+      for (int a = 0; a < 4; ++a)
+      {
+        const int w = a + 4 * b + 16 * c;
+        const vtkIdType p = row + a;
+        double* node = window + 4 * w;
+        valid[w] = nodeValid[p];
+        if (valid[w])
+        {
+          const C* x = xyz + p * xyzStride;
+          node[0] = static_cast<double>(x[0]);
+          node[1] = static_cast<double>(x[1]);
+          node[2] = static_cast<double>(x[2]);
+          node[3] = static_cast<double>(scalar[p * scalarStride]);
+        }
+        else
+          node[0] = node[1] = node[2] = node[3] = 0.0;
+      }
+    }
+}
+}
+
+//------------------------------------------------------------------------------
 bool vtkBezierVolumeGridNodes::CellControlPoints(int ci, int cj, int ck, double beta,
   const uint8_t* limitChannel, double* out, std::vector<double>& scratch) const
 {
@@ -272,21 +308,46 @@ bool vtkBezierVolumeGridNodes::CellControlPoints(int ci, int cj, int ck, double 
             return false;
     scratch.resize(64 * static_cast<size_t>(nc));
     uint8_t valid[64];
-    for (int c = 0; c < 4; ++c)
-      for (int b = 0; b < 4; ++b)
+    // Referenced float or double arrays and one scalar component (the mapper's input): read
+    // directly, without GatherNode's tests per node (a third of a small cell's control points).
+    const Source& xyz = this->Coordinates;
+    const Source& sc = this->Scalars;
+    const uint8_t* nodeValid = this->NodeValid.data();
+    const bool direct = this->Referenced && (xyz.F || xyz.D) && (sc.F || sc.D) &&
+      this->Component >= 0 && this->Component < sc.Components;
+    if (direct)
+    {
+      const int cs = xyz.Components, ss = sc.Components, comp = this->Component;
+      auto gather = [&](const auto* coordinates, const auto* scalars)
       {
-        const vtkIdType row = first + sj * b + sk * c;
-        for (int a = 0; a < 4; ++a)
+        GatherWindow(
+          coordinates, cs, scalars + comp, ss, nodeValid, first, sj, sk, scratch.data(), valid);
+      };
+      if (xyz.F && sc.F)
+        gather(xyz.F, sc.F);
+      else if (xyz.F)
+        gather(xyz.F, sc.D);
+      else if (sc.F)
+        gather(xyz.D, sc.F);
+      else
+        gather(xyz.D, sc.D);
+    }
+    else
+      for (int c = 0; c < 4; ++c)
+        for (int b = 0; b < 4; ++b)
         {
-          const int w = a + 4 * b + 16 * c;
-          double* node = &scratch[static_cast<size_t>(w) * nc];
-          valid[w] = this->NodeValid[row + a];
-          if (valid[w])
-            this->GatherNode(row + a, node);
-          else
-            std::fill(node, node + nc, 0.0);
+          const vtkIdType row = first + sj * b + sk * c;
+          for (int a = 0; a < 4; ++a)
+          {
+            const int w = a + 4 * b + 16 * c;
+            double* node = &scratch[static_cast<size_t>(w) * nc];
+            valid[w] = nodeValid[row + a];
+            if (valid[w])
+              this->GatherNode(row + a, node);
+            else
+              std::fill(node, node + nc, 0.0);
+          }
         }
-      }
     bv::CellControlPoints(scratch.data(), valid, nc, beta, limitChannel, out);
     return true;
   }

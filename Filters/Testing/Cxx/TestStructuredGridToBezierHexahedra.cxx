@@ -20,6 +20,7 @@
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
 #include "vtkProbeFilter.h"
+#include "vtkSmartPointer.h"
 #include "vtkStructuredGrid.h"
 #include "vtkStructuredGridToBezierHexahedra.h"
 #include "vtkTestErrorObserver.h"
@@ -506,6 +507,82 @@ void TestBadInput()
 }
 } // namespace
 
+namespace
+{
+// The mapper's lean nodes (InitializeReferences: read from the grid's arrays, directly where
+// they are float or double) give the control points of the copied nodes (Initialize) bit for
+// bit: float and double points, float, double, multi-component (one component or the
+// magnitude) and integer scalars, a blanked node.
+void TestReferencedNodes()
+{
+  const int d[3] = { 7, 6, 5 };
+  const vtkIdType n = static_cast<vtkIdType>(d[0]) * d[1] * d[2];
+  for (int pointType : { VTK_FLOAT, VTK_DOUBLE })
+    for (int scalarType : { VTK_FLOAT, VTK_DOUBLE, VTK_INT })
+      for (int components : { 1, 3 })
+        for (int component : { 0, 2, -1 })
+        {
+          if (components == 1 && component != 0)
+            continue;
+          vtkNew<vtkStructuredGrid> grid;
+          grid->SetDimensions(d[0], d[1], d[2]);
+          vtkNew<vtkPoints> points;
+          points->SetDataType(pointType);
+          vtkSmartPointer<vtkDataArray> scalars;
+          scalars.TakeReference(vtkDataArray::CreateDataArray(scalarType));
+          scalars->SetNumberOfComponents(components);
+          scalars->SetNumberOfTuples(n);
+          for (int k = 0; k < d[2]; ++k)
+            for (int j = 0; j < d[1]; ++j)
+              for (int i = 0; i < d[0]; ++i)
+              {
+                points->InsertNextPoint(i + 0.3 * std::sin(0.9 * j + 0.1),
+                  j + 0.2 * std::cos(0.7 * k + i), k + 0.25 * std::sin(0.5 * i * j) + 0.01 * i);
+                const vtkIdType p = i + d[0] * (j + static_cast<vtkIdType>(d[1]) * k);
+                for (int c = 0; c < components; ++c)
+                  scalars->SetComponent(p, c, std::floor(100.0 * Uniform()) - 30.0 + 0.125 * c);
+              }
+          grid->SetPoints(points);
+          grid->BlankPoint(3 + d[0] * (2 + d[1] * 2));
+          // The copied nodes' scalar: the component, or the magnitude as the lean nodes take it.
+          vtkNew<vtkDoubleArray> one;
+          one->SetNumberOfTuples(n);
+          for (vtkIdType p = 0; p < n; ++p)
+          {
+            double m = 0.0;
+            for (int c = 0; c < components; ++c)
+              m += scalars->GetComponent(p, c) * scalars->GetComponent(p, c);
+            one->SetValue(p, component >= 0 ? scalars->GetComponent(p, component) : std::sqrt(m));
+          }
+          vtkBezierVolumeGridNodes copied, lean;
+          std::vector<vtkDataArray*> arrays = { one };
+          CHECK(copied.Initialize(grid, arrays, nullptr) &&
+              lean.InitializeReferences(grid, scalars, component, nullptr),
+            "nodes initialised");
+          std::vector<double> a(64 * 4), b(64 * 4), scratch;
+          int cells = 0, mismatches = 0;
+          for (int ck = 0; ck + 1 < d[2]; ++ck)
+            for (int cj = 0; cj + 1 < d[1]; ++cj)
+              for (int ci = 0; ci + 1 < d[0]; ++ci)
+              {
+                std::fill(a.begin(), a.end(), -1.0);
+                std::fill(b.begin(), b.end(), -2.0);
+                const bool va =
+                  copied.CellControlPoints(ci, cj, ck, 0.9, nullptr, a.data(), scratch);
+                const bool vb = lean.CellControlPoints(ci, cj, ck, 0.9, nullptr, b.data(), scratch);
+                cells += va ? 1 : 0;
+                if (va != vb || (va && a != b))
+                  ++mismatches;
+              }
+          CHECK(mismatches == 0,
+            mismatches << " cells differ (points " << pointType << ", scalars " << scalarType
+                       << " x " << components << ", component " << component << ")");
+          CHECK(cells > 0 && cells < (d[0] - 1) * (d[1] - 1) * (d[2] - 1),
+            "the blanked node invalidates some cells, not all: " << cells);
+        }
+}
+} // namespace
+
 int TestStructuredGridToBezierHexahedra(int, char*[])
 {
   TestCornersAndInterior();
@@ -513,6 +590,7 @@ int TestStructuredGridToBezierHexahedra(int, char*[])
   bool skipped = false;
   TestBluntFin(skipped);
   TestGhostPieces();
+  TestReferencedNodes();
   TestBadInput();
   std::cout << (Failures == 0 ? "all checks passed" : "checks failed: ")
             << (Failures ? std::to_string(Failures) : "") << "\n";
