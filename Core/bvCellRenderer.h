@@ -652,6 +652,32 @@ private:
 using SharedFaces = FaceStore<FaceNetKey>;
 using SharedFaceIds = FaceStore<FaceIdKey>;
 
+/// The eight symmetries of a 4 x 4 face net (optional transpose after flips of a and b, as
+/// sym's bits 4, 1 and 2): FaceSymmetry.At[sym][a + 4 b] is the net position mapped there.
+struct FaceSymmetryTable
+{
+  int8_t At[8][16];
+};
+constexpr FaceSymmetryTable MakeFaceSymmetryTable()
+{
+  FaceSymmetryTable t{};
+  for (int sym = 0; sym < 8; ++sym)
+    for (int b = 0; b < 4; ++b)
+      for (int a = 0; a < 4; ++a)
+      {
+        int sa = (sym & 1) ? 3 - a : a, sb = (sym & 2) ? 3 - b : b;
+        if (sym & 4)
+        {
+          const int t0 = sa;
+          sa = sb;
+          sb = t0;
+        }
+        t.At[sym][a + 4 * b] = static_cast<int8_t>(sa + 4 * sb);
+      }
+  return t;
+}
+inline constexpr FaceSymmetryTable FaceSymmetry = MakeFaceSymmetryTable();
+
 /**
  * Renders cells into a Frame. One instance per thread; RenderCell writes only the pixels of
  * the rectangle it is given, so threads may share a Frame with disjoint rectangles.
@@ -1072,10 +1098,15 @@ public:
   {
     for (int axis = 0; axis < 3; ++axis)
     {
+      int st[3];
+      AxisStrides(axis, st);
       edge[axis] = glm::dvec3(0.0);
       for (int j = 0; j < 4; ++j)
         for (int k = 0; k < 4; ++k)
-          edge[axis] += pos[AxisIndex(axis, 3, j, k)] - pos[AxisIndex(axis, 0, j, k)];
+        {
+          const glm::dvec3* first = pos + (j * st[1] + k * st[2]);
+          edge[axis] += first[3 * st[0]] - first[0];
+        }
     }
   }
 
@@ -1224,16 +1255,16 @@ private:
     const Projector proj(frame);
     const double nearDepth = frame.NearDepth;
     double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+    // Zero while every point is finite: x * 0 is NaN for an infinite or NaN x, and a point's
+    // clip x sums its coordinates times finite coefficients (0 x inf is NaN too). Only where
+    // it is not are the points tested one by one (a product overflowing, a NaN camera).
+    double notFinite = 0.0;
     for (int i = 0; i < 64; ++i)
     {
       const double* p = ctrl + 4 * i;
-      if (!(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]) &&
-            std::isfinite(p[3])))
-      {
-        return false;
-      }
       double c[4];
       proj.Apply(p[0], p[1], p[2], c);
+      notFinite += c[0] * 0.0 + p[3] * 0.0;
       double* o = cp + NC * i;
       o[0] = c[0];
       o[1] = c[1];
@@ -1254,6 +1285,15 @@ private:
       if (!front || c[3] < nearDepth)
         allInFront = false;
     }
+    // A non-finite camera matrix gives the same: the inputs decide.
+    if (notFinite != 0.0)
+      for (int i = 0; i < 64; ++i)
+      {
+        const double* p = ctrl + 4 * i;
+        if (!(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]) &&
+              std::isfinite(p[3])))
+          return false;
+      }
     // A cell holding no pixel centre has nothing to composite (an empty box: culled).
     box = !allInFront                  ? clip
       : NoCentre(x0, y0, x1, y1, clip) ? PixelRect{}
@@ -1602,13 +1642,7 @@ private:
     // The 8 symmetries: optional transpose, then flips of a and b. The choice looks at three
     // corners only (cand[0], cand[3], cand[12]), so those are mapped first and the whole net
     // once, for the symmetry chosen.
-    auto mapped = [&net](int sym, int a, int b)
-    {
-      int sa = (sym & 1) ? 3 - a : a, sb = (sym & 2) ? 3 - b : b;
-      if (sym & 4)
-        std::swap(sa, sb);
-      return net[sa + 4 * sb];
-    };
+    auto mapped = [&net](int sym, int a, int b) { return net[FaceSymmetry.At[sym][a + 4 * b]]; };
     int bestSym = 0;
     int b0 = mapped(0, 0, 0), b3 = mapped(0, 3, 0), b12 = mapped(0, 0, 3);
     for (int sym = 1; sym < 8; ++sym)
@@ -1628,9 +1662,8 @@ private:
       }
     }
     int best[16];
-    for (int b = 0; b < 4; ++b)
-      for (int a = 0; a < 4; ++a)
-        best[a + 4 * b] = mapped(bestSym, a, b);
+    for (int i = 0; i < 16; ++i)
+      best[i] = net[FaceSymmetry.At[bestSym][i]];
     double cnet[16][NF];
     for (int i = 0; i < 16; ++i)
       for (int ch = 0; ch < NF; ++ch)

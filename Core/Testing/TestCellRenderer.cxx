@@ -646,7 +646,9 @@ void TestBoxBounds()
     bv::Frame frame;
     const glm::dvec3 eye =
       view == 2 ? glm::dvec3(0.5, 0.5, 0.55) : glm::dvec3(-1.5, -1.0, 2.5); // 2: inside
-    const glm::dmat4 v = glm::lookAt(eye, glm::dvec3(0.5, 0.5, 0.2), glm::dvec3(0, 0, 1));
+    // (The inside view looks down z: its up vector must not be z, a NaN matrix.)
+    const glm::dmat4 v = glm::lookAt(
+      eye, glm::dvec3(0.5, 0.5, 0.2), view == 2 ? glm::dvec3(0, 1, 0) : glm::dvec3(0, 0, 1));
     const glm::dmat4 p = view == 1 ? glm::ortho(-1.5, 1.5, -1.5, 1.5, 0.5, 8.0)
                                    : glm::perspective(glm::radians(40.0), 1.0, 0.1, 8.0);
     frame.Setup(97, 97, v, p);
