@@ -21,6 +21,7 @@
 #include "vtkFloatArray.h"
 #include "vtkHigherOrderHexahedron.h"
 #include "vtkMatrix4x4.h"
+#include "vtkMultiBlockDataSet.h"
 #include "vtkNew.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkPointData.h"
@@ -176,6 +177,100 @@ void TestStructuredEqualsBezier()
     }
   }
   filter->SetTension(1.0);
+}
+
+// 1c. A linear hexahedron next to a cubic Bezier one, paired by the four corners of the face
+// between them but not sharing its inner points: each cell renders its own face (by its net,
+// never by a face id, as the two nets differ). The Bezier face bulges away from the linear one,
+// a gap the rays cross; the reference is the same two cells in two blocks of a multi-block
+// (joined by their corners, keyed by their nets). A face given to the Bezier cell by id would
+// take the linear cell's flat face as its entry.
+void TestLinearNextToBezier()
+{
+  vtkNew<vtkPoints> points;
+  vtkNew<vtkDoubleArray> scalars;
+  auto data = [](double x, double y, double z) { return 0.2 + 0.3 * x + 0.2 * y - 0.1 * z; };
+  auto add = [&](double x, double y, double z)
+  {
+    scalars->InsertNextValue(data(x, y, z));
+    return points->InsertNextPoint(x, y, z);
+  };
+  // The linear cell [0, 1]^3 in VTK_HEXAHEDRON order; its face x = 1 is 1, 2, 6, 5.
+  const int hexCorner[8][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 1, 1, 0 }, { 0, 1, 0 }, { 0, 0, 1 },
+    { 1, 0, 1 }, { 1, 1, 1 }, { 0, 1, 1 } };
+  vtkIdType hex[8];
+  for (int v = 0; v < 8; ++v)
+    hex[v] = add(hexCorner[v][0], hexCorner[v][1], hexCorner[v][2]);
+  // The Bezier cell [1, 2] x [0, 1]^2, its face x = 1 (i = 0) on the linear cell's corners and
+  // its four inner control points of that face pushed to x = 1.3.
+  const int order[3] = { 3, 3, 3 };
+  std::vector<vtkIdType> bez(64);
+  for (int k = 0; k <= 3; ++k)
+    for (int j = 0; j <= 3; ++j)
+      for (int i = 0; i <= 3; ++i)
+      {
+        const int at = vtkHigherOrderHexahedron::PointIndexFromIJK(i, j, k, order);
+        const bool corner = i == 0 && (j == 0 || j == 3) && (k == 0 || k == 3);
+        const bool inner = i == 0 && j > 0 && j < 3 && k > 0 && k < 3;
+        if (corner)
+          bez[at] = hex[j == 0 ? (k == 0 ? 1 : 5) : (k == 0 ? 2 : 6)];
+        else
+          bez[at] = add(1.0 + i / 3.0 + (inner ? 0.3 : 0.0), j / 3.0, k / 3.0);
+      }
+  vtkNew<vtkDoubleArray> degrees;
+  degrees->SetNumberOfComponents(3);
+  degrees->InsertNextTuple3(1, 1, 1); // unused by the linear cell
+  degrees->InsertNextTuple3(3, 3, 3);
+  vtkNew<vtkUnstructuredGrid> both;
+  both->SetPoints(points);
+  both->GetPointData()->SetScalars(scalars);
+  both->InsertNextCell(VTK_HEXAHEDRON, 8, hex);
+  both->InsertNextCell(VTK_BEZIER_HEXAHEDRON, 64, bez.data());
+  both->GetCellData()->SetHigherOrderDegrees(degrees);
+  // The reference: each cell in a block of its own (all the points in both).
+  vtkNew<vtkMultiBlockDataSet> blocks;
+  for (int c = 0; c < 2; ++c)
+  {
+    vtkNew<vtkUnstructuredGrid> one;
+    one->SetPoints(points);
+    one->GetPointData()->SetScalars(scalars);
+    if (c == 0)
+      one->InsertNextCell(VTK_HEXAHEDRON, 8, hex);
+    else
+    {
+      one->InsertNextCell(VTK_BEZIER_HEXAHEDRON, 64, bez.data());
+      vtkNew<vtkDoubleArray> d;
+      d->SetNumberOfComponents(3);
+      d->InsertNextTuple3(3, 3, 3);
+      one->GetCellData()->SetHigherOrderDegrees(d);
+    }
+    blocks->SetBlock(c, one);
+  }
+  auto property = HueRampProperty(0.1, 0.8, 0.9, 0.4);
+  View view;
+  view.Size = 80;
+  view.Camera->SetPosition(-2.0, 0.8, 0.9);
+  view.Camera->SetFocalPoint(1.0, 0.5, 0.5);
+  view.Camera->SetViewUp(0, 0, 1);
+  view.Camera->SetClippingRange(0.5, 10);
+  vtkNew<vtkBezierVolumeMapper> together, apart;
+  together->SetInputData(both);
+  apart->SetInputData(blocks);
+  vtkNew<vtkFloatArray> a, b;
+  CHECK(Render(together, property, view, a) && Render(apart, property, view, b),
+    "linear next to Bezier: RenderImage");
+  double worst = 0.0, sum = 0.0;
+  for (vtkIdType i = 0; i < a->GetNumberOfValues(); ++i)
+  {
+    worst = std::max(worst, double(std::fabs(a->GetValue(i) - b->GetValue(i))));
+    sum += a->GetValue(i);
+  }
+  std::cout << "linear next to Bezier: worst " << worst << " against two blocks\n";
+  CHECK(sum > 10.0 && worst < 1e-5,
+    "linear next to Bezier vs two blocks: differ by " << worst << " (image sum " << sum << ")");
+  CHECK(together->GetNumberOfCellsRendered() == 2 && apart->GetNumberOfCellsRendered() == 2,
+    "cells rendered " << together->GetNumberOfCellsRendered() << " and "
+                      << apart->GetNumberOfCellsRendered());
 }
 
 // 1b. Any Bezier degrees 1..3 per axis: a cube with a linear field as a Bezier hexahedron of
@@ -704,6 +799,7 @@ int TestBezierVolumeMapperNumbers(int, char*[])
   TestThreads();
   TestStructuredEqualsBezier();
   TestDegreesAndGrey();
+  TestLinearNextToBezier();
   TestSlab();
   TestPerLayerCell();
   TestBadInput();
