@@ -1598,10 +1598,24 @@ private:
     for (int b = 0; b < 4; ++b)
       for (int a = 0; a < 4; ++a)
         net[a + 4 * b] = base + a * strideA + b * strideB;
+    // A face its cells named (faceId >= 0) is kept whatever its size and found by its id,
+    // before anything of it is computed (SharedById); a face with no second cell is not kept.
+    const bool byId = shareIn && faceId >= 0;
+    bool byNet = shareIn && faceId == UnknownFace;
+    FaceIdKey idKey;
+    if (byId)
+    {
+      idKey.Set(faceId, allInFront, maxSteps, range, depth, scale, *shareIn, frame);
+      if (GiveBack(this->SharedById, this->SharedById.Find(idKey), box, fragment))
+        return;
+    }
     // A face whose control points' screen box holds no pixel centre of box (NoCentre) has no
-    // fragments: it is not computed (nor kept: its neighbour skips it alike). Edge-on faces of
-    // thin cells: 48% of the LOx post's faces, 21% of the blunt fin's.
+    // fragments: it is not computed (nor kept: its neighbour, whose box holds the same centres
+    // of the face's box, skips it alike, so none is found above). Edge-on faces of thin cells:
+    // 48% of the LOx post's faces, 21% of the blunt fin's. The range of clip w too, for the
+    // flatness below (the same 16 points).
     double fx0 = 1e300, fx1 = -1e300, fy0 = 1e300, fy1 = -1e300;
+    double w0 = std::numeric_limits<double>::infinity(), w1 = 0.0;
     if (allInFront)
     {
       for (int i = 0; i < 16; ++i)
@@ -1611,23 +1625,14 @@ private:
         fx1 = std::max(fx1, p[6]);
         fy0 = std::min(fy0, p[7]);
         fy1 = std::max(fy1, p[7]);
+        w0 = std::min(w0, p[2]);
+        w1 = std::max(w1, p[2]);
       }
       if (NoCentre(fx0, fy0, fx1, fy1, box))
       {
         ++this->EmptyFaces;
         return;
       }
-    }
-    // A face its cells named (faceId >= 0) is kept whatever its size and found by its id,
-    // before its canonical net is made (SharedById); a face with no second cell is not kept.
-    const bool byId = shareIn && faceId >= 0;
-    bool byNet = shareIn && faceId == UnknownFace;
-    FaceIdKey idKey;
-    if (byId)
-    {
-      idKey.Set(faceId, allInFront, maxSteps, range, depth, scale, *shareIn, frame);
-      if (GiveBack(this->SharedById, this->SharedById.Find(idKey), box, fragment))
-        return;
     }
     auto less = [oc](int p, int q)
     {
@@ -1720,12 +1725,6 @@ private:
         len[dir] * scale, allInFront ? StepCap(len[dir], diag, maxSteps) : maxSteps, allInFront);
     if (flatness)
     {
-      double w0 = std::numeric_limits<double>::infinity(), w1 = 0.0;
-      for (int i = 0; i < 16; ++i)
-      {
-        w0 = std::min(w0, oc[NC * best[i] + 2]);
-        w1 = std::max(w1, oc[NC * best[i] + 2]);
-      }
       double faceExtinction = -1.0; // computed where the depth term needs it
       auto extinction = [&]()
       {
