@@ -104,26 +104,22 @@ inline glm::dvec3 EvaluatePosition(
   return glm::dvec3(o[0], o[1], o[2]);
 }
 
-/// Index of control point (i, j, k) where i runs along `axis` and j, k along the others.
-inline int AxisIndex(int axis, int i, int j, int k)
-{
-  switch (axis)
-  {
-    case 0:
-      return i + 4 * j + 16 * k;
-    case 1:
-      return j + 4 * i + 16 * k;
-    default:
-      return j + 4 * k + 16 * i;
-  }
-}
-
-/// AxisIndex(axis, i, j, k) as i * strides[0] + j * strides[1] + k * strides[2].
+/// The strides of AxisIndex below: AxisIndex(axis, i, j, k) = i strides[0] + j strides[1] + k
+/// strides[2].
 inline void AxisStrides(int axis, int strides[3])
 {
   strides[0] = axis == 0 ? 1 : (axis == 1 ? 4 : 16);
   strides[1] = axis == 0 ? 4 : 1;
   strides[2] = axis == 2 ? 4 : 16;
+}
+
+/// Index of control point (i, j, k) where i runs along `axis` and j, k along the others
+/// (axis 0: i + 4 j + 16 k, 1: j + 4 i + 16 k, 2: j + 4 k + 16 i).
+inline int AxisIndex(int axis, int i, int j, int k)
+{
+  int s[3];
+  AxisStrides(axis, s);
+  return i * s[0] + j * s[1] + k * s[2];
 }
 
 /**

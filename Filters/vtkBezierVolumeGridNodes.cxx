@@ -255,13 +255,11 @@ bool vtkBezierVolumeGridNodes::InitializeReferences(
 //------------------------------------------------------------------------------
 namespace
 {
-// A cell's 4 x 4 x 4 node window (4 channels) from direct arrays: coordinates of xyzStride
-// components per tuple, the scalar at scalar[p * scalarStride] (the component already added);
-// invalid nodes are zeros, as GatherNode's path leaves them.
-template <typename C, typename S>
-void GatherWindow(const C* xyz, int xyzStride, const S* scalar, int scalarStride,
-  const uint8_t* nodeValid, vtkIdType first, vtkIdType sj, vtkIdType sk, double* window,
-  uint8_t* valid)
+// A cell's 4 x 4 x 4 node window of nc channels from the node ids first + a + sj b + sk c:
+// readNode(p, node) fills the channels of valid node p; invalid nodes are zeros.
+template <typename ReadNode>
+void GatherWindow(const uint8_t* nodeValid, vtkIdType first, vtkIdType sj, vtkIdType sk, int nc,
+  double* window, uint8_t* valid, ReadNode&& readNode)
 {
   for (int c = 0; c < 4; ++c)
     for (int b = 0; b < 4; ++b)
@@ -270,19 +268,12 @@ void GatherWindow(const C* xyz, int xyzStride, const S* scalar, int scalarStride
       for (int a = 0; a < 4; ++a)
       {
         const int w = a + 4 * b + 16 * c;
-        const vtkIdType p = row + a;
-        double* node = window + 4 * w;
-        valid[w] = nodeValid[p];
+        double* node = window + static_cast<size_t>(w) * nc;
+        valid[w] = nodeValid[row + a];
         if (valid[w])
-        {
-          const C* x = xyz + p * xyzStride;
-          node[0] = static_cast<double>(x[0]);
-          node[1] = static_cast<double>(x[1]);
-          node[2] = static_cast<double>(x[2]);
-          node[3] = static_cast<double>(scalar[p * scalarStride]);
-        }
+          readNode(row + a, node);
         else
-          node[0] = node[1] = node[2] = node[3] = 0.0;
+          std::fill(node, node + nc, 0.0);
       }
     }
 }
@@ -320,8 +311,16 @@ bool vtkBezierVolumeGridNodes::CellControlPoints(int ci, int cj, int ck, double 
       const int cs = xyz.Components, ss = sc.Components, comp = this->Component;
       auto gather = [&](const auto* coordinates, const auto* scalars)
       {
-        GatherWindow(
-          coordinates, cs, scalars + comp, ss, nodeValid, first, sj, sk, scratch.data(), valid);
+        // Four channels (referenced nodes always have them), a constant for the compiler.
+        GatherWindow(nodeValid, first, sj, sk, 4, scratch.data(), valid,
+          [=](vtkIdType p, double* node)
+          {
+            const auto* x = coordinates + p * cs;
+            node[0] = static_cast<double>(x[0]);
+            node[1] = static_cast<double>(x[1]);
+            node[2] = static_cast<double>(x[2]);
+            node[3] = static_cast<double>(scalars[p * ss + comp]);
+          });
       };
       if (xyz.F && sc.F)
         gather(xyz.F, sc.F);
@@ -333,21 +332,8 @@ bool vtkBezierVolumeGridNodes::CellControlPoints(int ci, int cj, int ck, double 
         gather(xyz.D, sc.D);
     }
     else
-      for (int c = 0; c < 4; ++c)
-        for (int b = 0; b < 4; ++b)
-        {
-          const vtkIdType row = first + sj * b + sk * c;
-          for (int a = 0; a < 4; ++a)
-          {
-            const int w = a + 4 * b + 16 * c;
-            double* node = &scratch[static_cast<size_t>(w) * nc];
-            valid[w] = nodeValid[row + a];
-            if (valid[w])
-              this->GatherNode(row + a, node);
-            else
-              std::fill(node, node + nc, 0.0);
-          }
-        }
+      GatherWindow(nodeValid, first, sj, sk, nc, scratch.data(), valid,
+        [this](vtkIdType p, double* node) { this->GatherNode(p, node); });
     bv::CellControlPoints(scratch.data(), valid, nc, beta, limitChannel, out);
     return true;
   }

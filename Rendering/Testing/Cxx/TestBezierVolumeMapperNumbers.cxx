@@ -98,6 +98,19 @@ bool Render(
            property, view.WorldToView(), view.Projection(), view.Size, view.Size, rgba, depth) == 1;
 }
 
+// The largest difference between two images' values; sum receives the first's sum.
+double LargestDifference(vtkFloatArray* a, vtkFloatArray* b, double& sum)
+{
+  double worst = 0.0;
+  sum = 0.0;
+  for (vtkIdType i = 0; i < a->GetNumberOfValues(); ++i)
+  {
+    worst = std::max(worst, double(std::fabs(a->GetValue(i) - b->GetValue(i))));
+    sum += a->GetValue(i);
+  }
+  return worst;
+}
+
 // 1. Structured input vs the filter's Bezier cells.
 void TestStructuredEqualsBezier()
 {
@@ -259,12 +272,8 @@ void TestLinearNextToBezier()
   vtkNew<vtkFloatArray> a, b;
   CHECK(Render(together, property, view, a) && Render(apart, property, view, b),
     "linear next to Bezier: RenderImage");
-  double worst = 0.0, sum = 0.0;
-  for (vtkIdType i = 0; i < a->GetNumberOfValues(); ++i)
-  {
-    worst = std::max(worst, double(std::fabs(a->GetValue(i) - b->GetValue(i))));
-    sum += a->GetValue(i);
-  }
+  double sum = 0.0;
+  const double worst = LargestDifference(a, b, sum);
   std::cout << "linear next to Bezier: worst " << worst << " against two blocks\n";
   CHECK(sum > 10.0 && worst < 1e-5,
     "linear next to Bezier vs two blocks: differ by " << worst << " (image sum " << sum << ")");
@@ -343,12 +352,8 @@ void TestDegreesAndGrey()
   mh->SetInputData(hex);
   vtkNew<vtkFloatArray> a, b;
   CHECK(Render(mb, property, view, a) && Render(mh, property, view, b), "degrees: RenderImage");
-  double worst = 0.0, sum = 0.0;
-  for (vtkIdType i = 0; i < a->GetNumberOfValues(); ++i)
-  {
-    worst = std::max(worst, double(std::fabs(a->GetValue(i) - b->GetValue(i))));
-    sum += a->GetValue(i);
-  }
+  double sum = 0.0;
+  const double worst = LargestDifference(a, b, sum);
   CHECK(sum > 10.0 && worst < 1e-3,
     "degrees (1, 2, 3) vs VTK_HEXAHEDRON: differ by " << worst << " (image sum " << sum << ")");
   CHECK(mb->GetNumberOfCellsRendered() == 1, "the Bezier cell was not rendered");
