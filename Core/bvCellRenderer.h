@@ -756,7 +756,9 @@ public:
     for (int i = 0; i < 64; ++i)
       oc[NC * i + 5] = (i / 16) / 3.0; // Bezier coefficients of the linear function w
 
-    // 4. Step counts.
+    // 4. Step counts. The rows' chord lengths and second differences are kept for the faces
+    // (ControlRows), whose rows they are.
+    ControlRows rows;
     double screenLen[3] = { 0, 0, 0 }, dataVar = 0.0;
     for (int axis = 0; axis < 3; ++axis)
     {
@@ -766,13 +768,18 @@ public:
         for (int k = 0; k < 4; ++k)
         {
           double s = 0.0, dv = 0.0;
-          const double* row = oc + NC * (j * st[1] + k * st[2]);
+          const int first = j * st[1] + k * st[2];
+          const double* row = oc + NC * first;
           for (int i = 0; i < 3; ++i)
           {
             const double* a = row + NC * i * st[0];
             const double* b = a + NC * st[0];
             if (allInFront)
-              s += ScreenDistance(a, b);
+            {
+              const double d = ScreenDistance(a, b);
+              rows.Chord[axis][first][i] = d;
+              s += d;
+            }
             dv += std::fabs(b[4] - a[4]);
           }
           screenLen[axis] = std::max(screenLen[axis], s);
@@ -809,9 +816,15 @@ public:
         for (int j = 0; j < 4; ++j)
           for (int k = 0; k < 4; ++k)
           {
-            const double* a = oc + NC * (j * st[1] + k * st[2]);
-            SecondDifference(a, a + step, a + 2 * step, curv[axis], dcurv[axis]);
-            SecondDifference(a + step, a + 2 * step, a + 3 * step, curv[axis], dcurv[axis]);
+            const int first = j * st[1] + k * st[2];
+            const double* a = oc + NC * first;
+            double& c = rows.Curv[axis][first];
+            double& dc = rows.DataCurv[axis][first];
+            c = dc = 0.0;
+            SecondDifference(a, a + step, a + 2 * step, c, dc);
+            SecondDifference(a + step, a + 2 * step, a + 3 * step, c, dc);
+            curv[axis] = std::max(curv[axis], c);
+            dcurv[axis] = std::max(dcurv[axis], dc);
           }
       }
       // The twists of the (u, v) nets: a sheet's quads are split into triangles.
@@ -921,11 +934,11 @@ public:
         ? faceIds[2 * axes[n] + ((flip[n] ? 3 - index : index) == 3 ? 1 : 0)]
         : UnknownFace;
       if (settings.Opacity == OpacityMode::PerLayer)
-        this->RenderFace(frame, tf, oc, n, index, scale, maxSteps, allInFront, faceRange, faceDepth,
-          box, shareIn, id, faceFragment(std::true_type{}));
+        this->RenderFace(frame, tf, oc, rows, n, index, scale, maxSteps, allInFront, faceRange,
+          faceDepth, box, shareIn, id, faceFragment(std::true_type{}));
       else
-        this->RenderFace(frame, tf, oc, n, index, scale, maxSteps, allInFront, faceRange, faceDepth,
-          box, shareIn, id, faceFragment(std::false_type{}));
+        this->RenderFace(frame, tf, oc, rows, n, index, scale, maxSteps, allInFront, faceRange,
+          faceDepth, box, shareIn, id, faceFragment(std::false_type{}));
     }
     // A cell that is not convex along a pixel's ray (the paper's torus: a quarter turn per
     // cell) has four face hits there: in, out, in again, out. The gap between the second and
@@ -1585,10 +1598,27 @@ private:
    * tessellated in tiles, and tiles whose
    * piece of the face lies outside box (by its control points' convex hull) are skipped.
    */
+  /**
+   * What RenderCell measured of the oriented solid's control rows for its step counts, kept for
+   * its faces, whose rows they are: the rows along axis a indexed by their point of index 0
+   * along a (16 of the 64 entries per axis used). Chord: the screen distances of the row's
+   * three control polygon legs (in front of the near plane); Curv and DataCurv: the largest
+   * squared second difference in screen pixels and in data (SecondDifference; with adaptive
+   * steps in front of the near plane, the only case in which a face uses them). Both are the
+   * same bits read in either direction, so a face takes them in its canonical order.
+   */
+  struct ControlRows
+  {
+    double Chord[3][64][3];
+    double Curv[3][64];
+    double DataCurv[3][64];
+  };
+
   template <typename Fragment>
-  void RenderFace(const Frame& frame, const TransferFunctionTable& tf, const double* oc, int axis,
-    int index, double scale, int maxSteps, bool allInFront, double range, float depth,
-    const PixelRect& box, const PixelRect* shareIn, int64_t faceId, Fragment&& fragment)
+  void RenderFace(const Frame& frame, const TransferFunctionTable& tf, const double* oc,
+    const ControlRows& rows, int axis, int index, double scale, int maxSteps, bool allInFront,
+    double range, float depth, const PixelRect& box, const PixelRect* shareIn, int64_t faceId,
+    Fragment&& fragment)
   {
     // Face net f(a, b), a, b in 0..3, as indices into oc.
     const int stride[3] = { 1, 4, 16 };
@@ -1699,17 +1729,25 @@ private:
       for (int dir = 0; dir < 2; ++dir)
         for (int j = 0; j < 4; ++j)
         {
+          int q[4];
           const double* pts[4];
           for (int i = 0; i < 4; ++i)
-            pts[i] = oc + NC * best[dir == 0 ? i + 4 * j : j + 4 * i];
-          const double d[3] = { ScreenDistance(pts[0], pts[1]), ScreenDistance(pts[1], pts[2]),
-            ScreenDistance(pts[2], pts[3]) };
+          {
+            q[i] = best[dir == 0 ? i + 4 * j : j + 4 * i];
+            pts[i] = oc + NC * q[i];
+          }
+          // The cell's measures of this row (ControlRows), in the face's order.
+          const int step = std::abs(q[1] - q[0]);
+          const int rowAxis = step == 1 ? 0 : (step == 4 ? 1 : 2);
+          const bool reversed = q[0] > q[3];
+          const int first = reversed ? q[3] : q[0];
+          const double* chord = rows.Chord[rowAxis][first];
+          const double d[3] = { chord[reversed ? 2 : 0], chord[1], chord[reversed ? 0 : 2] };
           len[dir] = std::max(len[dir], d[0] + d[1] + d[2]);
           if (!flatness)
             continue;
-          double rowCurv = 0.0, rowDcurv = 0.0, rowDdepth = 0.0;
-          SecondDifference(pts[0], pts[1], pts[2], rowCurv, rowDcurv);
-          SecondDifference(pts[1], pts[2], pts[3], rowCurv, rowDcurv);
+          double rowCurv = rows.Curv[rowAxis][first], rowDcurv = rows.DataCurv[rowAxis][first],
+                 rowDdepth = 0.0;
           DepthDifference(pts[0], pts[1], pts[2], rowDdepth);
           DepthDifference(pts[1], pts[2], pts[3], rowDdepth);
           curv[dir] = std::max(curv[dir], rowCurv);
