@@ -1451,8 +1451,12 @@ private:
   /// 1/2048: torus / warped 16^3 / blunt fin / combustor Tricubic 67.3 / 64.6 / 71.0 / 64.7 ->
   /// 66.3 / 63.1 / 69.1 / 63.5 dB, largest errors the same; one steady frame -8% / -25%
   /// instructions on the blunt fin / combustor (1/512 for the faces too cost the robustness
-  /// test's twisted ring 51.4 -> 47.6 dB; u and v at 1/2048 kept half the gain).
-  static constexpr double SheetDataTolerance = 1.0 / 512.0;
+  /// test's twisted ring 51.4 -> 47.6 dB; u and v at 1/2048 kept half the gain). Then 1/512 ->
+  /// 1/256 (one 8-bit level of the range), with SheetFraction 0.35 -> 0.25: 66.9 / 62.9 / 68.9 /
+  /// 63.2 -> 64.9 / 62.3 / 67.7 / 62.1 dB, largest errors the same; one steady frame -10% on the
+  /// combustor (1/256 alone), -13% / -9% / -4% / -10% on the combustor / blunt fin / LOx post /
+  /// warped 32^3 (both).
+  static constexpr double SheetDataTolerance = 1.0 / 256.0;
   /// ... and a step's clip w varies by at most this fraction (screen-linear interpolation).
   static constexpr double PerspectiveTolerance = 0.05;
   /// The faces' chords (and their edges') keep the optical depth of the ray's segment next to
@@ -1466,8 +1470,9 @@ private:
   /// Sheets at least this fraction of one per pixel of the w control polygons: the rays'
   /// segments sample the data along them (measured at 512^2 against the reference, Step Scale 1:
   /// none 64.0 / 71.4 dB on the torus / blunt fin tricubic, 0.35 69.4 / 72.1 dB, one per pixel
-  /// 76.5 / 74.4 dB with 2.5 / 1.5 times the segments).
-  static constexpr double SheetFraction = 0.35;
+  /// 76.5 / 74.4 dB with 2.5 / 1.5 times the segments, before the sheets went to data within
+  /// SheetDataTolerance; 0.35 -> 0.25 with it at 1/256 above: the blunt fin's frame -7% alone).
+  static constexpr double SheetFraction = 0.25;
 
   /**
    * Steps along a direction that keep its chords within tolerance of the curves, from the
