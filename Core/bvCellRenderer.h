@@ -1609,8 +1609,9 @@ private:
    * along a (16 of the 64 entries per axis used). Chord: the screen distances of the row's
    * three control polygon legs (in front of the near plane); Curv and DataCurv: the largest
    * squared second difference in screen pixels and in data (SecondDifference; with adaptive
-   * steps in front of the near plane, the only case in which a face uses them). Both are the
-   * same bits read in either direction, so a face takes them in its canonical order.
+   * steps in front of the near plane, the only case in which a face uses them). A leg's length
+   * and a row's second differences are the same bits in either direction, and a face sums the
+   * legs symmetrically, so its counts do not depend on which cell measured the row.
    */
   struct ControlRows
   {
@@ -1741,14 +1742,13 @@ private:
             q[i] = best[dir == 0 ? i + 4 * j : j + 4 * i];
             pts[i] = oc + NC * q[i];
           }
-          // The cell's measures of this row (ControlRows), in the face's order.
+          // The cell's measures of this row (ControlRows), summed symmetrically: the same bits
+          // whichever way the face runs along it (and EdgeSteps sums its legs so too).
           const int step = std::abs(q[1] - q[0]);
           const int rowAxis = step == 1 ? 0 : (step == 4 ? 1 : 2);
-          const bool reversed = q[0] > q[3];
-          const int first = reversed ? q[3] : q[0];
-          const double* chord = rows.Chord[rowAxis][first];
-          const double d[3] = { chord[reversed ? 2 : 0], chord[1], chord[reversed ? 0 : 2] };
-          len[dir] = std::max(len[dir], d[0] + d[1] + d[2]);
+          const int first = std::min(q[0], q[3]);
+          const double* d = rows.Chord[rowAxis][first];
+          len[dir] = std::max(len[dir], (d[0] + d[2]) + d[1]);
           if (!flatness)
             continue;
           double rowCurv = rows.Curv[rowAxis][first], rowDcurv = rows.DataCurv[rowAxis][first],
