@@ -1578,6 +1578,23 @@ private:
   }
 
   /**
+   * What RenderCell measured of the oriented solid's control rows for its step counts, kept for
+   * its faces, whose rows they are: the rows along axis a indexed by their point of index 0
+   * along a (16 of the 64 entries per axis used). Chord: the screen distances of the row's
+   * three control polygon legs (in front of the near plane); Curv and DataCurv: the largest
+   * squared second difference in screen pixels and in data (SecondDifference; with adaptive
+   * steps in front of the near plane, the only case in which a face uses them). A leg's length
+   * and a row's second differences are the same bits in either direction, and a face sums the
+   * legs symmetrically, so its counts do not depend on which cell measured the row.
+   */
+  struct ControlRows
+  {
+    double Chord[3][64][3];
+    double Curv[3][64];
+    double DataCurv[3][64];
+  };
+
+  /**
    * Tessellates face (axis, index 0 or 3) of the oriented solid oc and scan-converts it within
    * box. The face's 16 control points are first put into a canonical order (of the 8
    * symmetries of the 4 x 4 net, the one whose first corner is lexicographically smallest in
@@ -1602,24 +1619,8 @@ private:
    * A lattice of more than TileSteps steps along a direction (in front of the near plane) is
    * tessellated in tiles, and tiles whose
    * piece of the face lies outside box (by its control points' convex hull) are skipped.
+   * The lengths and second differences of the face's rows are the cell's (rows: ControlRows).
    */
-  /**
-   * What RenderCell measured of the oriented solid's control rows for its step counts, kept for
-   * its faces, whose rows they are: the rows along axis a indexed by their point of index 0
-   * along a (16 of the 64 entries per axis used). Chord: the screen distances of the row's
-   * three control polygon legs (in front of the near plane); Curv and DataCurv: the largest
-   * squared second difference in screen pixels and in data (SecondDifference; with adaptive
-   * steps in front of the near plane, the only case in which a face uses them). A leg's length
-   * and a row's second differences are the same bits in either direction, and a face sums the
-   * legs symmetrically, so its counts do not depend on which cell measured the row.
-   */
-  struct ControlRows
-  {
-    double Chord[3][64][3];
-    double Curv[3][64];
-    double DataCurv[3][64];
-  };
-
   template <typename Fragment>
   void RenderFace(const Frame& frame, const TransferFunctionTable& tf, const double* oc,
     const ControlRows& rows, int axis, int index, double scale, int maxSteps, bool allInFront,
