@@ -292,59 +292,77 @@ inline int64_t StructuredNeighbour(const int cells[3], int64_t c, int f)
 }
 
 /**
+ * The faces of plane `plane` of axis `axis` (1 <= plane < cells along axis) of StructuredFaceOrder:
+ * each decided by the plane of its corners oriented along the lower cell's edges that cross it,
+ * or-ed into the masks of the cells on its two sides (planes plane - 1 and plane of cells), and
+ * of no other: planes two apart touch disjoint cells and may be decided at once.
+ */
+template <typename PointFn>
+void StructuredFacePlane(const int dims[3], PointFn&& point, const ViewPoint& view, uint8_t* front,
+  uint8_t* behind, int axis, int plane)
+{
+  const int cells[3] = { dims[0] - 1, dims[1] - 1, dims[2] - 1 };
+  const int a = (axis + 1) % 3, b = (axis + 2) % 3;
+  const int64_t stride =
+    axis == 0 ? 1 : (axis == 1 ? cells[0] : static_cast<int64_t>(cells[0]) * cells[1]);
+  const uint8_t up = static_cast<uint8_t>(1u << (2 * axis + 1)),
+                down = static_cast<uint8_t>(1u << (2 * axis));
+  int idx[3];
+  for (int jb = 0; jb < cells[b]; ++jb)
+    for (int ja = 0; ja < cells[a]; ++ja)
+    {
+      auto at = [&](int p, int da, int db)
+      {
+        idx[axis] = p;
+        idx[a] = ja + da;
+        idx[b] = jb + db;
+        return point(idx[0], idx[1], idx[2]);
+      };
+      const glm::dvec3 p00 = at(plane, 0, 0), p10 = at(plane, 1, 0), p11 = at(plane, 1, 1),
+                       p01 = at(plane, 0, 1);
+      const glm::dvec3 along = (p00 - at(plane - 1, 0, 0)) + (p10 - at(plane - 1, 1, 0)) +
+        (p11 - at(plane - 1, 1, 1)) + (p01 - at(plane - 1, 0, 1));
+      const double side = view.FaceSide(p00, p10, p11, p01, along);
+      int ci[3];
+      ci[axis] = plane - 1;
+      ci[a] = ja;
+      ci[b] = jb;
+      const int64_t low =
+        ci[0] + static_cast<int64_t>(cells[0]) * (ci[1] + static_cast<int64_t>(cells[1]) * ci[2]);
+      const int64_t high = low + stride;
+      if (side > 0.0) // viewer on the high side: high is in front of low
+      {
+        front[low] |= up;
+        behind[high] |= down;
+      }
+      else if (side < 0.0)
+      {
+        behind[low] |= up;
+        front[high] |= down;
+      }
+    }
+}
+
+/// The planes of axis with parity `parity` (plane = 1 + parity + 2 i, i < count) for
+/// StructuredFacePlane: count of them.
+inline int StructuredFacePlanes(const int dims[3], int axis, int parity)
+{
+  const int c = dims[axis] - 1;
+  return c - 1 - parity > 0 ? (c - 2 - parity) / 2 + 1 : 0;
+}
+
+/**
  * Front/behind face masks of the cells of a structured grid of dims[0] x dims[1] x dims[2]
  * points, point(i, j, k) its positions, or-ed into front[c] and behind[c] (one per cell, cells
- * numbered i fastest). Each interior face is decided once, by the plane of its corners oriented
- * along the lower cell's edges that cross it.
+ * numbered i fastest). Each interior face is decided once (StructuredFacePlane).
  */
 template <typename PointFn>
 void StructuredFaceOrder(
   const int dims[3], PointFn&& point, const ViewPoint& view, uint8_t* front, uint8_t* behind)
 {
-  const int cells[3] = { dims[0] - 1, dims[1] - 1, dims[2] - 1 };
   for (int axis = 0; axis < 3; ++axis)
-  {
-    const int a = (axis + 1) % 3, b = (axis + 2) % 3;
-    int idx[3];
-    for (int plane = 1; plane < cells[axis]; ++plane)
-      for (int jb = 0; jb < cells[b]; ++jb)
-        for (int ja = 0; ja < cells[a]; ++ja)
-        {
-          auto at = [&](int p, int da, int db)
-          {
-            idx[axis] = p;
-            idx[a] = ja + da;
-            idx[b] = jb + db;
-            return point(idx[0], idx[1], idx[2]);
-          };
-          const glm::dvec3 p00 = at(plane, 0, 0), p10 = at(plane, 1, 0), p11 = at(plane, 1, 1),
-                           p01 = at(plane, 0, 1);
-          const glm::dvec3 along = (p00 - at(plane - 1, 0, 0)) + (p10 - at(plane - 1, 1, 0)) +
-            (p11 - at(plane - 1, 1, 1)) + (p01 - at(plane - 1, 0, 1));
-          const double side = view.FaceSide(p00, p10, p11, p01, along);
-          int ci[3];
-          ci[axis] = plane - 1;
-          ci[a] = ja;
-          ci[b] = jb;
-          const int64_t low = ci[0] +
-            static_cast<int64_t>(cells[0]) * (ci[1] + static_cast<int64_t>(cells[1]) * ci[2]);
-          const int64_t stride =
-            axis == 0 ? 1 : (axis == 1 ? cells[0] : static_cast<int64_t>(cells[0]) * cells[1]);
-          const int64_t high = low + stride;
-          const uint8_t up = static_cast<uint8_t>(1u << (2 * axis + 1)),
-                        down = static_cast<uint8_t>(1u << (2 * axis));
-          if (side > 0.0) // viewer on the high side: high is in front of low
-          {
-            front[low] |= up;
-            behind[high] |= down;
-          }
-          else if (side < 0.0)
-          {
-            behind[low] |= up;
-            front[high] |= down;
-          }
-        }
-  }
+    for (int plane = 1; plane < dims[axis] - 1; ++plane)
+      StructuredFacePlane(dims, point, view, front, behind, axis, plane);
 }
 
 /// StructuredFaceOrder into front and behind, resized to the cell count and cleared first.

@@ -952,14 +952,26 @@ void vtkBezierVolumeMapper::vtkInternals::FaceOrder(const bv::ViewPoint& view)
     const vtkBezierVolumeBlock& b = *block;
     if (b.Structured)
     {
-      bv::StructuredFaceOrder(
-        b.Nodes.GetDimensions(),
-        [&](int i, int j, int k)
-        {
-          return glm::dvec3(b.Nodes.NodeValue(i, j, k, 0), b.Nodes.NodeValue(i, j, k, 1),
-            b.Nodes.NodeValue(i, j, k, 2));
-        },
-        view, this->Front.data() + b.Offset, this->Behind.data() + b.Offset);
+      // On vtkSMPTools threads: per axis the even planes, then the odd ones (a plane's faces
+      // touch the cells on its two sides only, so planes two apart write disjoint masks); the
+      // masks are the serial StructuredFaceOrder's (or-ed bits).
+      const int* dims = b.Nodes.GetDimensions();
+      auto point = [&b](int i, int j, int k)
+      {
+        return glm::dvec3(b.Nodes.NodeValue(i, j, k, 0), b.Nodes.NodeValue(i, j, k, 1),
+          b.Nodes.NodeValue(i, j, k, 2));
+      };
+      uint8_t* front = this->Front.data() + b.Offset;
+      uint8_t* behind = this->Behind.data() + b.Offset;
+      for (int axis = 0; axis < 3; ++axis)
+        for (int parity = 0; parity < 2; ++parity)
+          vtkSMPTools::For(0, bv::StructuredFacePlanes(dims, axis, parity),
+            [&](vtkIdType i0, vtkIdType i1)
+            {
+              for (vtkIdType i = i0; i < i1; ++i)
+                bv::StructuredFacePlane(
+                  dims, point, view, front, behind, axis, 1 + parity + 2 * static_cast<int>(i));
+            });
       continue;
     }
     for (vtkIdType c = 0; c < b.NumberOfCells(); ++c)

@@ -3,7 +3,8 @@
 // warped (convex) structured grid is a permutation of the active cells that puts every cell
 // after each face neighbour in front of it, with no cycle, for perspective and parallel views
 // from many directions; blanked cells are left out. Visibility cycles: grouped as strongly
-// connected components, ordered after everything in front of them, marked.
+// connected components, ordered after everything in front of them, marked. The masks decided
+// plane by plane, by parity (the mapper's threads), are the serial ones.
 #include "bvTestUtilities.h"
 #include "bvVisibility.h"
 
@@ -151,9 +152,47 @@ void CheckCycle()
     "%lld components, expected 6 with 6 and 7 together", (long long)nc);
 }
 
+/// The planes of each axis split by parity (StructuredFacePlanes, the mapper's threads) are each
+/// plane once, and decided plane by plane in that order give the serial masks, for grids of 2 to
+/// 7 points (1 to 6 cells, 0 to 5 inner planes) along each axis.
+void CheckPlanes(const bv::ViewPoint& view)
+{
+  for (int n = 2; n <= 7; ++n)
+  {
+    const int dims[3] = { n, 9 - n, 3 + n % 3 };
+    const int64_t cells = int64_t(dims[0] - 1) * (dims[1] - 1) * (dims[2] - 1);
+    std::vector<uint8_t> front, behind;
+    bv::StructuredFaceOrder(dims, Point, view, front, behind);
+    std::vector<uint8_t> f2(cells, 0), b2(cells, 0);
+    for (int axis = 0; axis < 3; ++axis)
+    {
+      std::vector<int> seen(dims[axis], 0);
+      for (int parity = 1; parity >= 0; --parity) // the odd planes first: the order is free
+        for (int i = 0; i < bv::StructuredFacePlanes(dims, axis, parity); ++i)
+        {
+          const int plane = 1 + parity + 2 * i;
+          BV_CHECK(
+            plane >= 1 && plane < dims[axis] - 1, "plane %d of %d cells", plane, dims[axis] - 1);
+          if (plane < 1 || plane >= dims[axis] - 1)
+            continue;
+          ++seen[plane];
+          bv::StructuredFacePlane(dims, Point, view, f2.data(), b2.data(), axis, plane);
+        }
+      for (int plane = 1; plane < dims[axis] - 1; ++plane)
+        BV_CHECK(seen[plane] == 1, "plane %d of axis %d taken %d times", plane, axis, seen[plane]);
+    }
+    BV_CHECK(f2 == front && b2 == behind, "plane-by-plane masks differ (%d points)", n);
+  }
+}
+
 int main()
 {
   CheckCycle();
+  {
+    bv::ViewPoint persp;
+    persp.Eye = glm::dvec3(2.1, -1.3, 1.7);
+    CheckPlanes(persp);
+  }
   for (int d = 0; d < 40; ++d)
   {
     const double th = 0.7 * d, ph = 0.31 * d;
