@@ -268,26 +268,26 @@ int64_t TopologicalOrder(int64_t n, const std::vector<float>& key,
   return inCycles;
 }
 
-/// Face f of a structured cell: 0 -i, 1 +i, 2 -j, 3 +j, 4 -k, 5 +k.
+/// Face f of a structured cell: 0 -i, 1 +i, 2 -j, 3 +j, 4 -k, 5 +k. One integer division at
+/// most, only what face f needs (the visibility order asks about six times a cell; with three
+/// divisions each, the warped 64^3 frame's sort phase took 37 instead of 33 ms).
 inline int64_t StructuredNeighbour(const int cells[3], int64_t c, int f)
 {
   const int64_t ni = cells[0], nij = static_cast<int64_t>(cells[0]) * cells[1];
-  const int i = static_cast<int>(c % ni), j = static_cast<int>((c / ni) % cells[1]),
-            k = static_cast<int>(c / nij);
   switch (f)
   {
     case 0:
-      return i > 0 ? c - 1 : -1;
+      return c % ni > 0 ? c - 1 : -1;
     case 1:
-      return i + 1 < cells[0] ? c + 1 : -1;
+      return c % ni + 1 < ni ? c + 1 : -1;
     case 2:
-      return j > 0 ? c - ni : -1;
+      return c % nij >= ni ? c - ni : -1; // j > 0
     case 3:
-      return j + 1 < cells[1] ? c + ni : -1;
+      return c % nij + ni < nij ? c + ni : -1; // j + 1 < cells[1]
     case 4:
-      return k > 0 ? c - nij : -1;
+      return c >= nij ? c - nij : -1; // k > 0
     default:
-      return k + 1 < cells[2] ? c + nij : -1;
+      return c + nij < nij * cells[2] ? c + nij : -1; // k + 1 < cells[2]
   }
 }
 

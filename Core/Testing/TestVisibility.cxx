@@ -185,9 +185,41 @@ void CheckPlanes(const bv::ViewPoint& view)
   }
 }
 
+/// StructuredNeighbour against the cell's (i, j, k): every face of every cell of grids of 1 to
+/// 4 cells per axis.
+void CheckNeighbours()
+{
+  for (int ni = 1; ni <= 4; ++ni)
+    for (int nj = 1; nj <= 4; ++nj)
+      for (int nk = 1; nk <= 4; ++nk)
+      {
+        const int cells[3] = { ni, nj, nk };
+        for (int k = 0; k < nk; ++k)
+          for (int j = 0; j < nj; ++j)
+            for (int i = 0; i < ni; ++i)
+            {
+              const int ijk[3] = { i, j, k };
+              const int64_t c = i + int64_t(ni) * (j + int64_t(nj) * k);
+              for (int f = 0; f < 6; ++f)
+              {
+                int n[3] = { i, j, k };
+                n[f / 2] += f % 2 ? 1 : -1;
+                const bool inside = n[f / 2] >= 0 && n[f / 2] < cells[f / 2];
+                const int64_t expected =
+                  inside ? n[0] + int64_t(ni) * (n[1] + int64_t(nj) * n[2]) : -1;
+                const int64_t got = bv::StructuredNeighbour(cells, c, f);
+                BV_CHECK(got == expected,
+                  "neighbour of cell (%d %d %d) of %d x %d x %d through face %d: %lld, not %lld",
+                  ijk[0], ijk[1], ijk[2], ni, nj, nk, f, (long long)got, (long long)expected);
+              }
+            }
+      }
+}
+
 int main()
 {
   CheckCycle();
+  CheckNeighbours();
   {
     bv::ViewPoint persp;
     persp.Eye = glm::dvec3(2.1, -1.3, 1.7);
