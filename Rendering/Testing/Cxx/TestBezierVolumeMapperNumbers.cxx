@@ -82,6 +82,15 @@ struct View
   vtkMatrix4x4* Projection() { return this->Camera->GetProjectionTransformMatrix(1.0, -1, 1); }
 };
 
+// A perspective camera from position to focal point, z up, clipping range [0.5, 10].
+void ZUpCamera(View& view, double px, double py, double pz, double fx, double fy, double fz)
+{
+  view.Camera->SetPosition(px, py, pz);
+  view.Camera->SetFocalPoint(fx, fy, fz);
+  view.Camera->SetViewUp(0, 0, 1);
+  view.Camera->SetClippingRange(0.5, 10);
+}
+
 // The camera of the warped-grid scenes (threads, transparent cells): oblique, from above.
 void ObliqueCamera(View& view)
 {
@@ -125,10 +134,7 @@ void TestStructuredEqualsBezier()
   filter->SetInputConnection(source->GetOutputPort());
   filter->Update();
   View view;
-  view.Camera->SetPosition(2.5, -2.0, 3.0);
-  view.Camera->SetFocalPoint(0.5, 0.5, 0.5);
-  view.Camera->SetViewUp(0, 0, 1);
-  view.Camera->SetClippingRange(0.5, 10);
+  ZUpCamera(view, 2.5, -2.0, 3.0, 0.5, 0.5, 0.5);
   struct Case
   {
     int Sort;
@@ -262,10 +268,7 @@ void TestLinearNextToBezier()
   auto property = HueRampProperty(0.1, 0.8, 0.9, 0.4);
   View view;
   view.Size = 80;
-  view.Camera->SetPosition(-2.0, 0.8, 0.9);
-  view.Camera->SetFocalPoint(1.0, 0.5, 0.5);
-  view.Camera->SetViewUp(0, 0, 1);
-  view.Camera->SetClippingRange(0.5, 10);
+  ZUpCamera(view, -2.0, 0.8, 0.9, 1.0, 0.5, 0.5);
   vtkNew<vtkBezierVolumeMapper> together, apart;
   together->SetInputData(both);
   apart->SetInputData(blocks);
@@ -343,10 +346,7 @@ void TestDegreesAndGrey()
   auto property = HueRampProperty(0.3, 0.9, 0.8, 0.3);
   View view;
   view.Size = 64;
-  view.Camera->SetPosition(2.0, -1.5, 2.5);
-  view.Camera->SetFocalPoint(0.5, 0.5, 0.3);
-  view.Camera->SetViewUp(0, 0, 1);
-  view.Camera->SetClippingRange(0.5, 10);
+  ZUpCamera(view, 2.0, -1.5, 2.5, 0.5, 0.5, 0.3);
   vtkNew<vtkBezierVolumeMapper> mb, mh;
   mb->SetInputData(bezierCell);
   mh->SetInputData(hex);
