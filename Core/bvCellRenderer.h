@@ -1752,8 +1752,9 @@ private:
           len[dir] = std::max(len[dir], (d[0] + d[2]) + d[1]);
           if (!flatness)
             continue;
-          double rowCurv = rows.Curv[rowAxis][first], rowDcurv = rows.DataCurv[rowAxis][first],
-                 rowDdepth = 0.0;
+          const double rowCurv = rows.Curv[rowAxis][first],
+                       rowDcurv = rows.DataCurv[rowAxis][first];
+          double rowDdepth = 0.0;
           DepthDifference(pts[0], pts[1], pts[2], rowDdepth);
           DepthDifference(pts[1], pts[2], pts[3], rowDdepth);
           curv[dir] = std::max(curv[dir], rowCurv);

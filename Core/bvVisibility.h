@@ -347,8 +347,7 @@ void StructuredFacePlane(const int dims[3], PointFn&& point, const ViewPoint& vi
 /// StructuredFacePlane: count of them.
 inline int StructuredFacePlanes(const int dims[3], int axis, int parity)
 {
-  const int c = dims[axis] - 1;
-  return c - 1 - parity > 0 ? (c - 2 - parity) / 2 + 1 : 0;
+  return std::max(0, (dims[axis] - 1 - parity) / 2); // planes 1 .. cells - 1
 }
 
 /**
