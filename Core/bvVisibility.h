@@ -20,9 +20,11 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <numeric>
 #include <queue>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -140,6 +142,93 @@ int64_t FrontToBackComponents(int64_t n, const std::vector<uint8_t>& behind,
   return components;
 }
 
+namespace detail
+{
+/// The ready cells of TopologicalOrder, smallest (key, cell) first. With fewer than 2^32
+/// cells, an entry is one 64-bit word: the key's bits in an order-preserving form above the
+/// cell's index, compared as one integer (the pair of a float and an index took twice the
+/// memory and two compares; on a 2.1 M-cell grid the serial sort is a tenth of a frame on two
+/// threads). The same total order either way: -0 counts as +0, as in a float compare.
+template <bool Packed>
+class ReadyCells
+{
+public:
+  void Push(float key, int64_t c)
+  {
+    if constexpr (Packed)
+      this->Heap.push((static_cast<uint64_t>(OrderBits(key)) << 32) | static_cast<uint64_t>(c));
+    else
+      this->Heap.push(std::pair<float, int64_t>(key, c));
+  }
+  bool Empty() const { return this->Heap.empty(); }
+  int64_t Pop()
+  {
+    int64_t c;
+    if constexpr (Packed)
+      c = static_cast<int64_t>(this->Heap.top() & 0xffffffffu);
+    else
+      c = this->Heap.top().second;
+    this->Heap.pop();
+    return c;
+  }
+  /// Unsigned integers in the order of the floats (finite or infinite; -0 as +0).
+  static uint32_t OrderBits(float key)
+  {
+    const float k = key + 0.f; // -0 + 0 = +0
+    uint32_t u;
+    std::memcpy(&u, &k, sizeof(u));
+    return (u & 0x80000000u) ? ~u : (u | 0x80000000u);
+  }
+
+private:
+  using Entry = std::conditional_t<Packed, uint64_t, std::pair<float, int64_t>>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> Heap;
+};
+
+/// The acyclic pass of TopologicalOrder: false when cells are left over (a cycle).
+template <bool Packed, typename Neighbour>
+bool AcyclicOrder(int64_t n, int64_t count, const std::vector<float>& key,
+  const std::vector<uint8_t>& front, const std::vector<uint8_t>& behind,
+  const std::vector<uint8_t>& active, Neighbour& neighbour, std::vector<int64_t>& order)
+{
+  std::vector<uint8_t> waiting(static_cast<size_t>(n), 0); // in-degree, <= 6
+  ReadyCells<Packed> ready;
+  for (int64_t c = 0; c < n; ++c)
+  {
+    if (!active[c])
+      continue;
+    int d = 0;
+    for (int f = 0; f < 6; ++f)
+    {
+      if (!(front[c] & (1u << f)))
+        continue;
+      const int64_t m = neighbour(c, f);
+      d += m >= 0 && active[m] ? 1 : 0;
+    }
+    waiting[c] = static_cast<uint8_t>(d);
+    if (d == 0)
+      ready.Push(key[c], c);
+  }
+  order.reserve(static_cast<size_t>(count));
+  while (!ready.Empty())
+  {
+    const int64_t c = ready.Pop();
+    order.push_back(c);
+    for (int f = 0; f < 6; ++f)
+    {
+      if (!(behind[c] & (1u << f)))
+        continue;
+      const int64_t m = neighbour(c, f);
+      if (m < 0 || !active[m] || waiting[m] == 0)
+        continue;
+      if (--waiting[m] == 0)
+        ready.Push(key[m], m);
+    }
+  }
+  return static_cast<int64_t>(order.size()) == count;
+}
+} // namespace detail
+
 /**
  * Topological visibility order of n cells with up to 6 faces each. neighbour(c, f) is the cell
  * across face f of c or -1; front[c] has bit f set when that neighbour is in front of c (nearer
@@ -162,45 +251,13 @@ int64_t TopologicalOrder(int64_t n, const std::vector<float>& key,
 {
   order.clear();
   cycle.clear();
-  std::vector<uint8_t> waiting(static_cast<size_t>(n), 0); // in-degree, <= 6
   int64_t count = 0;
-  using Entry = std::pair<float, int64_t>;
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> ready;
   for (int64_t c = 0; c < n; ++c)
-  {
-    if (!active[c])
-      continue;
-    ++count;
-    int d = 0;
-    for (int f = 0; f < 6; ++f)
-    {
-      if (!(front[c] & (1u << f)))
-        continue;
-      const int64_t m = neighbour(c, f);
-      d += m >= 0 && active[m] ? 1 : 0;
-    }
-    waiting[c] = static_cast<uint8_t>(d);
-    if (d == 0)
-      ready.push(Entry(key[c], c));
-  }
-  order.reserve(static_cast<size_t>(count));
-  while (!ready.empty())
-  {
-    const int64_t c = ready.top().second;
-    ready.pop();
-    order.push_back(c);
-    for (int f = 0; f < 6; ++f)
-    {
-      if (!(behind[c] & (1u << f)))
-        continue;
-      const int64_t m = neighbour(c, f);
-      if (m < 0 || !active[m] || waiting[m] == 0)
-        continue;
-      if (--waiting[m] == 0)
-        ready.push(Entry(key[m], m));
-    }
-  }
-  if (static_cast<int64_t>(order.size()) == count)
+    count += active[c] ? 1 : 0;
+  const bool acyclic = n <= int64_t(0xffffffff)
+    ? detail::AcyclicOrder<true>(n, count, key, front, behind, active, neighbour, order)
+    : detail::AcyclicOrder<false>(n, count, key, front, behind, active, neighbour, order);
+  if (acyclic)
   {
     cycle.assign(order.size(), NotInCycle);
     return 0;
@@ -237,6 +294,7 @@ int64_t TopologicalOrder(int64_t n, const std::vector<float>& key,
       if (active[c])
         members[fill[component[c]]++] = c;
   }
+  using Entry = std::pair<float, int64_t>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> readyComponents;
   for (int64_t k = 0; k < nc; ++k)
     if (inDegree[k] == 0)

@@ -4,11 +4,13 @@
 // after each face neighbour in front of it, with no cycle, for perspective and parallel views
 // from many directions; blanked cells are left out. Visibility cycles: grouped as strongly
 // connected components, ordered after everything in front of them, marked. The masks decided
-// plane by plane, by parity (the mapper's threads), are the serial ones.
+// plane by plane, by parity (the mapper's threads), are the serial ones. The ready cells'
+// packed queue pops in the order of (key, cell) pairs.
 #include "bvTestUtilities.h"
 #include "bvVisibility.h"
 
 #include <array>
+#include <limits>
 #include <vector>
 
 namespace
@@ -216,9 +218,52 @@ void CheckNeighbours()
       }
 }
 
+/// The ready cells' packed 64-bit entries pop in the order of (key, cell) pairs: keys with
+/// ties, both zeros, infinities and negatives, pushed and popped interleaved.
+void CheckReadyCells()
+{
+  const float inf = std::numeric_limits<float>::infinity();
+  const float keys[] = { 0.f, -0.f, 1.f, -1.f, 1e-30f, -1e-30f, 3.5f, inf, -inf, 1.f, 0.f, -0.f,
+    2.25f, -2.25f, 1e30f, -1e30f, 3.5f, 7e-45f, -7e-45f };
+  const int nk = static_cast<int>(sizeof(keys) / sizeof(keys[0]));
+  for (int i = 0; i < nk; ++i)
+    for (int j = 0; j < nk; ++j)
+    {
+      const bool less = keys[i] < keys[j],
+                 packedLess = bv::detail::ReadyCells<true>::OrderBits(keys[i]) <
+        bv::detail::ReadyCells<true>::OrderBits(keys[j]);
+      BV_CHECK(less == packedLess, "key order %g < %g: packed %d, float %d", keys[i], keys[j],
+        packedLess, less);
+    }
+  bv::detail::ReadyCells<true> packed;
+  bv::detail::ReadyCells<false> pairs;
+  uint32_t state = 12345;
+  int popped = 0;
+  for (int round = 0; round < 2000; ++round)
+  {
+    state = state * 1664525u + 1013904223u;
+    if ((state >> 28) < 10 || packed.Empty())
+    {
+      const float key = keys[(state >> 8) % nk];
+      const int64_t c = (state >> 4) % 50; // repeated cells too: ties on both fields
+      packed.Push(key, c);
+      pairs.Push(key, c);
+    }
+    else
+    {
+      const int64_t a = packed.Pop(), b = pairs.Pop();
+      ++popped;
+      BV_CHECK(a == b, "pop %d: packed %lld, pairs %lld", popped, (long long)a, (long long)b);
+      BV_CHECK(packed.Empty() == pairs.Empty(), "pop %d: one queue empty", popped);
+    }
+  }
+  BV_CHECK(popped > 100, "only %d pops", popped);
+}
+
 int main()
 {
   CheckCycle();
+  CheckReadyCells();
   CheckNeighbours();
   {
     bv::ViewPoint persp;
