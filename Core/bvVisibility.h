@@ -147,8 +147,9 @@ namespace detail
 /// The ready cells of TopologicalOrder, smallest (key, cell) first. With fewer than 2^32
 /// cells, an entry is one 64-bit word: the key's bits in an order-preserving form above the
 /// cell's index, compared as one integer (the pair of a float and an index took twice the
-/// memory and two compares; on a 2.1 M-cell grid the serial sort is a tenth of a frame on two
-/// threads). The same total order either way: -0 counts as +0, as in a float compare.
+/// memory and two compares; on a 2.1 M-cell grid this serial pass is about 5% of a frame on
+/// two threads). The same total order either way: -0 counts as +0, as in a float compare;
+/// keys are finite or infinite (a NaN key has no place in either order).
 template <bool Packed>
 class ReadyCells
 {
