@@ -186,18 +186,21 @@ private:
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> Heap;
 };
 
-/// The acyclic pass of TopologicalOrder: false when cells are left over (a cycle).
+/// The acyclic pass of TopologicalOrder, which also counts the active cells (count): false
+/// when cells are left over (a cycle).
 template <bool Packed, typename Neighbour>
-bool AcyclicOrder(int64_t n, int64_t count, const std::vector<float>& key,
-  const std::vector<uint8_t>& front, const std::vector<uint8_t>& behind,
-  const std::vector<uint8_t>& active, Neighbour& neighbour, std::vector<int64_t>& order)
+bool AcyclicOrder(int64_t n, const std::vector<float>& key, const std::vector<uint8_t>& front,
+  const std::vector<uint8_t>& behind, const std::vector<uint8_t>& active, Neighbour& neighbour,
+  std::vector<int64_t>& order, int64_t& count)
 {
   std::vector<uint8_t> waiting(static_cast<size_t>(n), 0); // in-degree, <= 6
   ReadyCells<Packed> ready;
+  count = 0;
   for (int64_t c = 0; c < n; ++c)
   {
     if (!active[c])
       continue;
+    ++count;
     int d = 0;
     for (int f = 0; f < 6; ++f)
     {
@@ -253,11 +256,9 @@ int64_t TopologicalOrder(int64_t n, const std::vector<float>& key,
   order.clear();
   cycle.clear();
   int64_t count = 0;
-  for (int64_t c = 0; c < n; ++c)
-    count += active[c] ? 1 : 0;
   const bool acyclic = n <= int64_t(0xffffffff)
-    ? detail::AcyclicOrder<true>(n, count, key, front, behind, active, neighbour, order)
-    : detail::AcyclicOrder<false>(n, count, key, front, behind, active, neighbour, order);
+    ? detail::AcyclicOrder<true>(n, key, front, behind, active, neighbour, order, count)
+    : detail::AcyclicOrder<false>(n, key, front, behind, active, neighbour, order, count);
   if (acyclic)
   {
     cycle.assign(order.size(), NotInCycle);
