@@ -403,11 +403,16 @@ void StructuredFacePlane(const int dims[3], PointFn&& point, const ViewPoint& vi
     }
 }
 
-/// The planes of axis with parity `parity` (plane = 1 + parity + 2 i, i < count) for
-/// StructuredFacePlane: count of them.
+/// The planes of axis with parity `parity` for StructuredFacePlane: count of them, the i-th
+/// (i < count) being StructuredFacePlaneAt(parity, i).
 inline int StructuredFacePlanes(const int dims[3], int axis, int parity)
 {
   return std::max(0, (dims[axis] - 1 - parity) / 2); // planes 1 .. cells - 1
+}
+/// The i-th plane of parity `parity` (StructuredFacePlanes).
+inline int StructuredFacePlaneAt(int parity, int i)
+{
+  return 1 + parity + 2 * i;
 }
 
 /**

@@ -969,8 +969,8 @@ void vtkBezierVolumeMapper::vtkInternals::FaceOrder(const bv::ViewPoint& view)
             [&](vtkIdType i0, vtkIdType i1)
             {
               for (vtkIdType i = i0; i < i1; ++i)
-                bv::StructuredFacePlane(
-                  dims, point, view, front, behind, axis, 1 + parity + 2 * static_cast<int>(i));
+                bv::StructuredFacePlane(dims, point, view, front, behind, axis,
+                  bv::StructuredFacePlaneAt(parity, static_cast<int>(i)));
             });
       continue;
     }

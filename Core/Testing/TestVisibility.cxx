@@ -154,9 +154,10 @@ void CheckCycle()
     "%lld components, expected 6 with 6 and 7 together", (long long)nc);
 }
 
-/// The planes of each axis split by parity (StructuredFacePlanes, the mapper's threads) are each
-/// plane once, and decided plane by plane in that order give the serial masks, for grids of 2 to
-/// 7 points (1 to 6 cells, 0 to 5 inner planes) along each axis.
+/// The planes of each axis split by parity (StructuredFacePlanes and StructuredFacePlaneAt, as
+/// the mapper's threads take them) are each plane once, and decided plane by plane in that
+/// order give the serial masks, for grids of 2 to 7 points (1 to 6 cells, 0 to 5 inner planes)
+/// along each axis.
 void CheckPlanes(const bv::ViewPoint& view)
 {
   for (int n = 2; n <= 7; ++n)
@@ -172,7 +173,7 @@ void CheckPlanes(const bv::ViewPoint& view)
       for (int parity = 1; parity >= 0; --parity) // the odd planes first: the order is free
         for (int i = 0; i < bv::StructuredFacePlanes(dims, axis, parity); ++i)
         {
-          const int plane = 1 + parity + 2 * i;
+          const int plane = bv::StructuredFacePlaneAt(parity, i);
           BV_CHECK(
             plane >= 1 && plane < dims[axis] - 1, "plane %d of %d cells", plane, dims[axis] - 1);
           if (plane < 1 || plane >= dims[axis] - 1)
