@@ -74,6 +74,11 @@ glm::dmat4 ToGlm(vtkMatrix4x4* m)
   return g;
 }
 
+// Steps of the depth keys of the topological order over the frame's depth range: with 256 the
+// 128^3 grid's frame took 12% less than with the exact keys (two threads), with 1024 or 4096
+// about 8% less (bv::QuantizeKeys: why the order is as good).
+constexpr int DepthKeySteps = 256;
+
 // The faces of a VTK hexahedron by corner index, in the order -i, +i, -j, +j, -k, +k.
 const int HexFaces[6][4] = { { 0, 4, 7, 3 }, { 1, 2, 6, 5 }, { 0, 1, 5, 4 }, { 3, 7, 6, 2 },
   { 0, 3, 2, 1 }, { 4, 5, 6, 7 } };
@@ -1338,6 +1343,8 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
         view.Eye = glm::dvec3(inv * glm::dvec4(0, 0, 0, 1));
         view.TowardViewer = glm::normalize(glm::dvec3(inv * glm::dvec4(0, 0, 1, 0)));
         in.FaceOrder(view);
+        // Ready cells by depth in steps, within a step in grid order (bv::QuantizeKeys).
+        bv::QuantizeKeys(in.Key, in.Active, DepthKeySteps);
         this->NumberOfCellsInCycles = bv::TopologicalOrder(
           ncells, in.Key, in.Front, in.Behind, in.Active,
           [&](int64_t c, int f) { return in.Neighbour(c, f); }, in.Order, in.Cycle);

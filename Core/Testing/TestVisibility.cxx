@@ -5,7 +5,8 @@
 // from many directions; blanked cells are left out. Visibility cycles: grouped as strongly
 // connected components, ordered after everything in front of them, marked. The masks decided
 // plane by plane, by parity (the mapper's threads), are the serial ones. The ready cells'
-// packed queue pops in the order of (key, cell) pairs.
+// packed queue pops in the order of (key, cell) pairs. Keys in steps keep their order, and
+// the topological order from them keeps every face constraint.
 #include "bvTestUtilities.h"
 #include "bvVisibility.h"
 
@@ -24,7 +25,7 @@ glm::dvec3 Point(int i, int j, int k)
     s + 0.03 * std::sin(3 * t), t + 0.03 * std::sin(2 * r + s), 0.8 * r + 0.03 * std::cos(4 * s));
 }
 
-void Check(const bv::ViewPoint& view, bool blank)
+void Check(const bv::ViewPoint& view, bool blank, int steps = 0)
 {
   const int cells[3] = { Dims[0] - 1, Dims[1] - 1, Dims[2] - 1 };
   const int64_t n = int64_t(cells[0]) * cells[1] * cells[2];
@@ -40,6 +41,8 @@ void Check(const bv::ViewPoint& view, bool blank)
     key[c] =
       float(view.Parallel ? -glm::dot(centre, view.TowardViewer) : glm::length(centre - view.Eye));
   }
+  if (steps > 0)
+    bv::QuantizeKeys(key, active, steps); // the mapper's keys: any order of ties is valid
   std::vector<int64_t> order;
   std::vector<uint8_t> cycle;
   auto nb = [&](int64_t c, int f) { return bv::StructuredNeighbour(cells, c, f); };
@@ -261,10 +264,58 @@ void CheckReadyCells()
   BV_CHECK(popped > 100, "only %d pops", popped);
 }
 
+void CheckQuantizeKeys()
+{
+  const float inf = std::numeric_limits<float>::infinity();
+  uint32_t state = 777;
+  std::vector<float> key(500);
+  std::vector<uint8_t> active(key.size(), 1);
+  for (size_t c = 0; c < key.size(); ++c)
+  {
+    state = state * 1664525u + 1013904223u;
+    key[c] = -3.f + 10.f * float(state >> 8) / float(1u << 24);
+    if (c % 37 == 5)
+      key[c] = c % 2 ? inf : -inf;
+    if (c % 41 == 7)
+      active[c] = 0;
+  }
+  key[11] = key[12]; // a tie
+  const std::vector<float> exact = key;
+  const int steps = 64;
+  bv::QuantizeKeys(key, active, steps);
+  bool first = false, last = false;
+  for (size_t c = 0; c < key.size(); ++c)
+  {
+    if (!active[c] || !std::isfinite(exact[c]))
+    {
+      BV_CHECK(key[c] == exact[c] || (std::isnan(key[c]) && std::isnan(exact[c])),
+        "key %zu changed: inactive or infinite", c);
+      continue;
+    }
+    BV_CHECK(key[c] == std::floor(key[c]) && key[c] >= 0.f && key[c] <= steps - 1,
+      "key %zu: step %g of %d", c, key[c], steps);
+    first |= key[c] == 0.f;
+    last |= key[c] == steps - 1;
+    for (size_t d = 0; d < key.size(); ++d)
+      if (active[d] && std::isfinite(exact[d]) && exact[c] < exact[d])
+        BV_CHECK(key[c] <= key[d], "keys %zu < %zu: steps %g > %g", c, d, key[c], key[d]);
+  }
+  BV_CHECK(first && last, "the smallest key not in step 0 or the largest not in the last");
+  BV_CHECK(key[11] == key[12], "tied keys in different steps");
+  std::vector<float> equal(10, 2.5f);
+  bv::QuantizeKeys(equal, std::vector<uint8_t>(10, 1), steps);
+  BV_CHECK(equal == std::vector<float>(10, 0.f), "equal keys not all in step 0");
+  std::vector<float> none = { inf, -inf, 1.f };
+  const std::vector<float> noneBefore = none;
+  bv::QuantizeKeys(none, std::vector<uint8_t>{ 1, 1, 0 }, steps);
+  BV_CHECK(none == noneBefore, "keys changed without a finite active one");
+}
+
 int main()
 {
   CheckCycle();
   CheckReadyCells();
+  CheckQuantizeKeys();
   CheckNeighbours();
   {
     bv::ViewPoint persp;
@@ -279,10 +330,12 @@ int main()
     bv::ViewPoint persp;
     persp.Eye = glm::dvec3(0.5, 0.5, 0.4) + 3.0 * dir;
     Check(persp, d % 2 == 0);
+    Check(persp, d % 2 == 0, 1 + d % 5); // 1 to 5 steps: many ties
     bv::ViewPoint par;
     par.Parallel = true;
     par.TowardViewer = dir;
     Check(par, d % 3 == 0);
+    Check(par, d % 3 == 0, 1 + d % 5);
   }
   return BV_TEST_RESULT();
 }
