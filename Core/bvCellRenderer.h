@@ -461,8 +461,12 @@ struct FaceIdKey
     this->Id = id;
     this->Serial = frame.Serial;
     this->Context.Set(allInFront, maxSteps, range, depth, scale, r);
-    uint64_t h = (static_cast<uint64_t>(id) ^ (this->Serial << 40)) * 0x9e3779b97f4a7c15ull;
-    this->Hash = h ^ (h >> 32);
+    // Runs of 2^16 ids (ids of cells next to each other in the grid) keep their order in the
+    // index, the runs scattered: the visibility order takes neighbouring cells in turn, whose
+    // faces are then looked up and kept in the same few cache lines.
+    const uint64_t u = static_cast<uint64_t>(id);
+    const uint64_t h = (u >> 16) * 0x9e3779b97f4a7c15ull;
+    this->Hash = u + (h ^ (h >> 32));
   }
   bool operator==(const FaceIdKey& o) const
   {
