@@ -167,9 +167,12 @@ inline void SubdivideSolid(
       }
 }
 
-/// Degree elevation of one Bezier curve of degree 1 or 2 (or 3: copy) to degree 3.
+/// Degree elevation of one Bezier curve of degree 1 or 2 (or 3: copy) to degree 3. Times 1/3
+/// rather than divided by 3 (within an ulp of it): a trilinear cell's 224 divisions were a tenth
+/// of a 128^3 grid's frame.
 inline void ElevateToCubic(const double* p, int degree, double out[4])
 {
+  constexpr double Third = 1.0 / 3.0;
   switch (degree)
   {
     case 0:
@@ -177,14 +180,14 @@ inline void ElevateToCubic(const double* p, int degree, double out[4])
       break;
     case 1: // points at 1/3 and 2/3 of the chord
       out[0] = p[0];
-      out[1] = (2.0 * p[0] + p[1]) / 3.0;
-      out[2] = (p[0] + 2.0 * p[1]) / 3.0;
+      out[1] = (2.0 * p[0] + p[1]) * Third;
+      out[2] = (p[0] + 2.0 * p[1]) * Third;
       out[3] = p[1];
       break;
     case 2:
       out[0] = p[0];
-      out[1] = (p[0] + 2.0 * p[1]) / 3.0;
-      out[2] = (2.0 * p[1] + p[2]) / 3.0;
+      out[1] = (p[0] + 2.0 * p[1]) * Third;
+      out[2] = (2.0 * p[1] + p[2]) * Third;
       out[3] = p[2];
       break;
     default:
@@ -241,8 +244,39 @@ inline void ElevateSolidToCubic(const double* src, const int degree[3], int nc, 
  */
 inline void TrilinearToCubic(const double* corners, int nc, double* out)
 {
-  const int deg[3] = { 1, 1, 1 };
-  ElevateSolidToCubic(corners, deg, nc, out);
+  // ElevateSolidToCubic of degrees (1, 1, 1), the same operations in the same order (so the
+  // same bits), on the stack: its scratch vectors cost two allocations per cell.
+  for (int ch = 0; ch < nc; ++ch)
+  {
+    double t1[16], t2[32], p[2], r[4];
+    for (int c = 0; c < 2; ++c)
+      for (int b = 0; b < 2; ++b)
+      {
+        for (int a = 0; a < 2; ++a)
+          p[a] = corners[(a + 2 * b + 4 * c) * nc + ch];
+        ElevateToCubic(p, 1, r);
+        for (int a = 0; a < 4; ++a)
+          t1[a + 4 * b + 8 * c] = r[a];
+      }
+    for (int c = 0; c < 2; ++c)
+      for (int a = 0; a < 4; ++a)
+      {
+        for (int b = 0; b < 2; ++b)
+          p[b] = t1[a + 4 * b + 8 * c];
+        ElevateToCubic(p, 1, r);
+        for (int b = 0; b < 4; ++b)
+          t2[a + 4 * b + 16 * c] = r[b];
+      }
+    for (int b = 0; b < 4; ++b)
+      for (int a = 0; a < 4; ++a)
+      {
+        for (int c = 0; c < 2; ++c)
+          p[c] = t2[a + 4 * b + 16 * c];
+        ElevateToCubic(p, 1, r);
+        for (int c = 0; c < 4; ++c)
+          out[(a + 4 * b + 16 * c) * nc + ch] = r[c];
+      }
+  }
 }
 
 } // namespace bv
