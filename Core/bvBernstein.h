@@ -168,8 +168,8 @@ inline void SubdivideSolid(
 }
 
 /// Degree elevation of one Bezier curve of degree 1 or 2 (or 3: copy) to degree 3. Times 1/3
-/// rather than divided by 3 (within an ulp of it): a trilinear cell's 224 divisions were a tenth
-/// of a 128^3 grid's frame.
+/// rather than divided by 3 (within an ulp of it, as the Catmull-Rom segments): a trilinear
+/// cell takes 224 of them.
 inline void ElevateToCubic(const double* p, int degree, double out[4])
 {
   constexpr double Third = 1.0 / 3.0;

@@ -67,8 +67,9 @@ struct ViewPoint
  * that reads the cells' nodes, their shared faces and their pixels in runs instead of all over
  * its memory (a 128^3 grid's frame took 12% less in 256 steps). Which of two ready cells
  * goes first is a heuristic in any case (no face relates them): their order only matters where
- * a ray leaves the volume and enters it again, and a step of a small fraction of the depth
- * range keeps it there as the exact keys did, cells far apart in depth.
+ * a ray leaves the volume and enters it again. Cells more than a step apart in depth keep the
+ * exact keys' order; but the steps span the whole range, so a part far from the rest in depth
+ * leaves the rest few of them.
  */
 inline void QuantizeKeys(std::vector<float>& key, const std::vector<uint8_t>& active, int steps)
 {
