@@ -203,9 +203,9 @@ inline void ElevateToCubic(const double* p, int degree, double out[4])
 inline void ElevateSolidToCubic(const double* src, const int degree[3], int nc, double* out)
 {
   const int n0 = degree[0] + 1, n1 = degree[1] + 1, n2 = degree[2] + 1;
-  std::vector<double> t1(4 * n1 * n2 * static_cast<size_t>(nc));
-  std::vector<double> t2(16 * n2 * static_cast<size_t>(nc));
-  double p[4], r[4];
+  // One channel at a time, so its scratch fits on the stack (heap vectors of all channels
+  // cost two allocations per cell, a trilinear cell's most).
+  double t1[64], t2[64], p[4], r[4];
   for (int ch = 0; ch < nc; ++ch)
   {
     for (int c = 0; c < n2; ++c)
@@ -215,22 +215,22 @@ inline void ElevateSolidToCubic(const double* src, const int degree[3], int nc, 
           p[a] = src[(a + n0 * b + n0 * n1 * c) * nc + ch];
         ElevateToCubic(p, degree[0], r);
         for (int a = 0; a < 4; ++a)
-          t1[(a + 4 * b + 4 * n1 * c) * nc + ch] = r[a];
+          t1[a + 4 * b + 4 * n1 * c] = r[a];
       }
     for (int c = 0; c < n2; ++c)
       for (int a = 0; a < 4; ++a)
       {
         for (int b = 0; b < n1; ++b)
-          p[b] = t1[(a + 4 * b + 4 * n1 * c) * nc + ch];
+          p[b] = t1[a + 4 * b + 4 * n1 * c];
         ElevateToCubic(p, degree[1], r);
         for (int b = 0; b < 4; ++b)
-          t2[(a + 4 * b + 16 * c) * nc + ch] = r[b];
+          t2[a + 4 * b + 16 * c] = r[b];
       }
     for (int b = 0; b < 4; ++b)
       for (int a = 0; a < 4; ++a)
       {
         for (int c = 0; c < n2; ++c)
-          p[c] = t2[(a + 4 * b + 16 * c) * nc + ch];
+          p[c] = t2[a + 4 * b + 16 * c];
         ElevateToCubic(p, degree[2], r);
         for (int c = 0; c < 4; ++c)
           out[(a + 4 * b + 16 * c) * nc + ch] = r[c];
@@ -244,39 +244,8 @@ inline void ElevateSolidToCubic(const double* src, const int degree[3], int nc, 
  */
 inline void TrilinearToCubic(const double* corners, int nc, double* out)
 {
-  // ElevateSolidToCubic of degrees (1, 1, 1), the same operations in the same order (so the
-  // same bits), on the stack: its scratch vectors cost two allocations per cell.
-  for (int ch = 0; ch < nc; ++ch)
-  {
-    double t1[16], t2[32], p[2], r[4];
-    for (int c = 0; c < 2; ++c)
-      for (int b = 0; b < 2; ++b)
-      {
-        for (int a = 0; a < 2; ++a)
-          p[a] = corners[(a + 2 * b + 4 * c) * nc + ch];
-        ElevateToCubic(p, 1, r);
-        for (int a = 0; a < 4; ++a)
-          t1[a + 4 * b + 8 * c] = r[a];
-      }
-    for (int c = 0; c < 2; ++c)
-      for (int a = 0; a < 4; ++a)
-      {
-        for (int b = 0; b < 2; ++b)
-          p[b] = t1[a + 4 * b + 8 * c];
-        ElevateToCubic(p, 1, r);
-        for (int b = 0; b < 4; ++b)
-          t2[a + 4 * b + 16 * c] = r[b];
-      }
-    for (int b = 0; b < 4; ++b)
-      for (int a = 0; a < 4; ++a)
-      {
-        for (int c = 0; c < 2; ++c)
-          p[c] = t2[a + 4 * b + 16 * c];
-        ElevateToCubic(p, 1, r);
-        for (int c = 0; c < 4; ++c)
-          out[(a + 4 * b + 16 * c) * nc + ch] = r[c];
-      }
-  }
+  const int deg[3] = { 1, 1, 1 };
+  ElevateSolidToCubic(corners, deg, nc, out);
 }
 
 } // namespace bv

@@ -88,14 +88,6 @@ void TestTrilinearElevation()
     c = bvtest::Uniform(-3, 3);
   std::vector<double> cubic(64 * nc);
   bv::TrilinearToCubic(corners, nc, cubic.data());
-  // The same bits as the general elevation of degrees (1, 1, 1) (the mapper's trilinear cells
-  // and the filter's degree-1 cells then agree).
-  {
-    const int deg[3] = { 1, 1, 1 };
-    std::vector<double> general(64 * nc);
-    bv::ElevateSolidToCubic(corners, deg, nc, general.data());
-    BV_CHECK(general == cubic, "TrilinearToCubic differs from ElevateSolidToCubic(1, 1, 1)");
-  }
   for (int s = 0; s < 100; ++s)
   {
     const double u = bvtest::Uniform(0, 1), v = bvtest::Uniform(0, 1), w = bvtest::Uniform(0, 1);
