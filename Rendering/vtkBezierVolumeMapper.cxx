@@ -74,10 +74,15 @@ glm::dmat4 ToGlm(vtkMatrix4x4* m)
   return g;
 }
 
-// Steps of the depth keys of the topological order over the frame's depth range: with 256 the
-// 128^3 grid's frame took 12% less than with the exact keys (two threads), with 1024 or 4096
-// about 8% less (bv::QuantizeKeys: why the order is as good).
-constexpr int DepthKeySteps = 256;
+// Steps of the depth keys of the topological order over the frame's depth range, within a
+// step bricks of DepthKeyTile^3 cells (bv::QuantizeKeys, bv::TileKeys: why the order is as
+// good). Measured on two threads: 256 steps alone took the 128^3 grid's frame 12% below the
+// exact keys (1024 or 4096 steps 8%); 16 steps in bricks of 8^3 then 11% below 256 steps
+// (blunt fin 10%, combustor 10%, LOx post 8%); 32 steps about as fast, 64 with 8^3 or 16 with
+// 16^3 or 4^3 within noise of it, 256 steps in bricks gain little (a step is about one cell
+// deep, a brick's cells in many steps).
+constexpr int DepthKeySteps = 16;
+constexpr int DepthKeyTile = 8;
 
 // The faces of a VTK hexahedron by corner index, in the order -i, +i, -j, +j, -k, +k.
 const int HexFaces[6][4] = { { 0, 4, 7, 3 }, { 1, 2, 6, 5 }, { 0, 1, 5, 4 }, { 3, 7, 6, 2 },
@@ -1343,8 +1348,20 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
         view.Eye = glm::dvec3(inv * glm::dvec4(0, 0, 0, 1));
         view.TowardViewer = glm::normalize(glm::dvec3(inv * glm::dvec4(0, 0, 1, 0)));
         in.FaceOrder(view);
-        // Ready cells by depth in steps, within a step in grid order (bv::QuantizeKeys).
+        // Ready cells by depth in steps, within a step brick by brick of the grid, within a
+        // brick in grid order (bv::QuantizeKeys, bv::TileKeys).
         bv::QuantizeKeys(in.Key, in.Active, DepthKeySteps);
+        std::vector<bv::CellBlock> blocks;
+        for (const auto& b : in.Blocks)
+        {
+          bv::CellBlock cb;
+          cb.First = b->Offset;
+          cb.Count = b->NumberOfCells();
+          if (b->Structured)
+            std::copy(b->Cells, b->Cells + 3, cb.Cells);
+          blocks.push_back(cb);
+        }
+        bv::TileKeys(in.Key, in.Active, DepthKeySteps, blocks, DepthKeyTile);
         this->NumberOfCellsInCycles = bv::TopologicalOrder(
           ncells, in.Key, in.Front, in.Behind, in.Active,
           [&](int64_t c, int f) { return in.Neighbour(c, f); }, in.Order, in.Cycle);

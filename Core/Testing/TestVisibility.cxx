@@ -5,8 +5,9 @@
 // from many directions; blanked cells are left out. Visibility cycles: grouped as strongly
 // connected components, ordered after everything in front of them, marked. The masks decided
 // plane by plane, by parity (the mapper's threads), are the serial ones. The ready cells'
-// packed queue pops in the order of (key, cell) pairs. Keys in steps keep their order, and
-// the topological order from them keeps every face constraint.
+// packed queue pops in the order of (key, cell) pairs. Keys in steps, and steps refined by
+// tiles of the grid, keep their order, and the topological order from them keeps every face
+// constraint.
 #include "bvTestUtilities.h"
 #include "bvVisibility.h"
 
@@ -25,7 +26,7 @@ glm::dvec3 Point(int i, int j, int k)
     s + 0.03 * std::sin(3 * t), t + 0.03 * std::sin(2 * r + s), 0.8 * r + 0.03 * std::cos(4 * s));
 }
 
-void Check(const bv::ViewPoint& view, bool blank, int steps = 0)
+void Check(const bv::ViewPoint& view, bool blank, int steps = 0, int tile = 0)
 {
   const int cells[3] = { Dims[0] - 1, Dims[1] - 1, Dims[2] - 1 };
   const int64_t n = int64_t(cells[0]) * cells[1] * cells[2];
@@ -43,6 +44,13 @@ void Check(const bv::ViewPoint& view, bool blank, int steps = 0)
   }
   if (steps > 0)
     bv::QuantizeKeys(key, active, steps); // the mapper's keys: any order of ties is valid
+  if (steps > 0 && tile > 0)
+  {
+    bv::CellBlock block;
+    block.Count = n;
+    std::copy(cells, cells + 3, block.Cells);
+    bv::TileKeys(key, active, steps, { block }, tile);
+  }
   std::vector<int64_t> order;
   std::vector<uint8_t> cycle;
   auto nb = [&](int64_t c, int f) { return bv::StructuredNeighbour(cells, c, f); };
@@ -311,11 +319,92 @@ void CheckQuantizeKeys()
   BV_CHECK(none == noneBefore, "keys changed without a finite active one");
 }
 
+// Steps refined by tiles: every key is its step times the tiles plus its tile (structured
+// bricks, runs of an unstructured block, numbered block after block), exact, in the steps'
+// order; keys outside the blocks, inactive or infinite unchanged; the edge grows to keep the
+// keys below 2^24.
+void CheckTileKeys()
+{
+  const float inf = std::numeric_limits<float>::infinity();
+  std::vector<bv::CellBlock> blocks(3);
+  blocks[0].First = 0;
+  blocks[0].Count = 60;
+  blocks[0].Cells[0] = 5, blocks[0].Cells[1] = 4, blocks[0].Cells[2] = 3;
+  blocks[1].First = 60;
+  blocks[1].Count = 30; // unstructured
+  blocks[2].First = 90;
+  blocks[2].Count = 54;
+  blocks[2].Cells[0] = 3, blocks[2].Cells[1] = 9, blocks[2].Cells[2] = 2;
+  const int edge = 2, steps = 7;
+  const int64_t tiles = bv::TileCount(blocks, edge);
+  BV_CHECK(tiles == 3 * 2 * 2 + 4 + 2 * 5 * 1, "%lld tiles", (long long)tiles);
+  // The expected tile of every cell, counted independently.
+  std::vector<int64_t> tileOf(150, -1);
+  for (int k = 0; k < 3; ++k)
+    for (int j = 0; j < 4; ++j)
+      for (int i = 0; i < 5; ++i)
+        tileOf[i + 5 * (j + 4 * k)] = i / 2 + 3 * (j / 2 + 2 * (k / 2));
+  for (int c = 0; c < 30; ++c)
+    tileOf[60 + c] = 12 + c / 8;
+  for (int k = 0; k < 2; ++k)
+    for (int j = 0; j < 9; ++j)
+      for (int i = 0; i < 3; ++i)
+        tileOf[90 + i + 3 * (j + 9 * k)] = 16 + i / 2 + 2 * (j / 2);
+  std::vector<float> key(150);
+  std::vector<uint8_t> active(key.size(), 1);
+  uint32_t state = 4242;
+  for (size_t c = 0; c < key.size(); ++c)
+  {
+    state = state * 1664525u + 1013904223u;
+    key[c] = float((state >> 8) % steps);
+    if (c % 23 == 4)
+      key[c] = c % 2 ? inf : -inf;
+    if (c % 29 == 9)
+      active[c] = 0;
+  }
+  const std::vector<float> before = key;
+  BV_CHECK(bv::TileKeys(key, active, steps, blocks, edge) == edge, "the edge changed");
+  for (size_t c = 0; c < key.size(); ++c)
+  {
+    if (tileOf[c] < 0 || !active[c] || !std::isfinite(before[c]))
+    {
+      BV_CHECK(key[c] == before[c], "key %zu changed: outside, inactive or infinite", c);
+      continue;
+    }
+    const double expected = double(before[c]) * double(tiles) + double(tileOf[c]);
+    BV_CHECK(key[c] == expected, "key %zu: %g, expected step %g tile %lld", c, key[c], before[c],
+      (long long)tileOf[c]);
+    for (size_t d = 0; d < key.size(); ++d)
+      if (tileOf[d] >= 0 && active[d] && std::isfinite(before[d]) && before[c] < before[d])
+        BV_CHECK(key[c] < key[d], "keys %zu < %zu out of order", c, d);
+  }
+  // A grid too large for exact keys in bricks of 8: the edge doubles (16 steps x 2^21 bricks
+  // of 8^3 is 2^25; x 2^18 of 16^3, 2^22).
+  std::vector<bv::CellBlock> large(1);
+  large[0].Count = int64_t(1) << 30;
+  large[0].Cells[0] = large[0].Cells[1] = large[0].Cells[2] = 1024;
+  const int grown = bv::TileEdge(16, large, 8);
+  BV_CHECK(grown == 16 && 16 * bv::TileCount(large, grown) < (int64_t(1) << 24),
+    "edge %d for 1024^3 cells in 16 steps", grown);
+  BV_CHECK(bv::TileEdge(16, blocks, 8) == 8, "a small grid's edge grew");
+  // Steps beyond [0, steps) clamp to it; no blocks: nothing changes.
+  std::vector<float> wild = { -3.f, 2.5f, 40.f };
+  bv::CellBlock run;
+  run.Count = 3;
+  bv::TileKeys(wild, std::vector<uint8_t>(3, 1), 4, { run }, 2);
+  BV_CHECK(wild == std::vector<float>({ 0.f, 2.f, 3.f }), "steps not clamped: %g %g %g", wild[0],
+    wild[1], wild[2]);
+  std::vector<float> untouched = { 1.f, 2.f };
+  bv::TileKeys(untouched, std::vector<uint8_t>(2, 1), 4, {}, 2);
+  BV_CHECK(untouched == std::vector<float>({ 1.f, 2.f }), "keys changed without blocks");
+}
+
 int main()
 {
   CheckCycle();
   CheckReadyCells();
   CheckQuantizeKeys();
+  CheckTileKeys();
   CheckNeighbours();
   {
     bv::ViewPoint persp;
@@ -330,12 +419,14 @@ int main()
     bv::ViewPoint persp;
     persp.Eye = glm::dvec3(0.5, 0.5, 0.4) + 3.0 * dir;
     Check(persp, d % 2 == 0);
-    Check(persp, d % 2 == 0, 1 + d % 5); // 1 to 5 steps: many ties
+    Check(persp, d % 2 == 0, 1 + d % 5);            // 1 to 5 steps: many ties
+    Check(persp, d % 2 == 1, 1 + d % 3, 1 + d % 4); // and tiles of 1 to 4 cells
     bv::ViewPoint par;
     par.Parallel = true;
     par.TowardViewer = dir;
     Check(par, d % 3 == 0);
     Check(par, d % 3 == 0, 1 + d % 5);
+    Check(par, d % 3 == 1, 1 + d % 3, 1 + d % 4);
   }
   return BV_TEST_RESULT();
 }

@@ -2,7 +2,8 @@
 // Composite inputs, window-free: a warped grid cut into three point-matched blocks renders as
 // the whole grid does.
 // 1. Trilinear: the same image (the cells are the same; the blocks' shared faces are joined,
-//    216 of them, so the visibility order is the whole grid's).
+//    216 of them, so the visibility order is one of the whole grid's; cells tying in depth go
+//    brick by brick of each block, so early termination may cull a few others).
 // 2. Tricubic: within 40 dB of the whole grid (the tangents across the cuts are one-sided), and
 //    within 40 dB of the reference renderer on the same blocks; blocks given as the filter's
 //    Bezier cells, or mixed with structured ones, render the same image.
@@ -32,6 +33,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 namespace
@@ -136,10 +138,15 @@ void TestThreeBlocks(View& view, vtkStructuredGrid* whole)
       static_cast<long long>(one->GetNumberOfJoinedFaces()));
     BVM_CHECK(three->GetNumberOfJoinedFaces() == 216, "three blocks: %lld faces joined, not 216",
       static_cast<long long>(three->GetNumberOfJoinedFaces()));
-    BVM_CHECK(three->GetNumberOfCellsRendered() == one->GetNumberOfCellsRendered(),
-      "cells rendered: %lld of three blocks, %lld of the whole grid",
-      static_cast<long long>(three->GetNumberOfCellsRendered()),
-      static_cast<long long>(one->GetNumberOfCellsRendered()));
+    // Every cell is rendered or culled in both; which ones early termination culls depends on
+    // the order of cells that tie in depth (taken brick by brick of each block's grid,
+    // bv::TileKeys): a few may differ.
+    const long long r1 = one->GetNumberOfCellsRendered(), r3 = three->GetNumberOfCellsRendered();
+    BVM_CHECK(r3 + three->GetNumberOfCellsCulled() == r1 + one->GetNumberOfCellsCulled() &&
+        std::abs(r3 - r1) <= r1 / 100,
+      "cells rendered / culled: %lld / %lld of three blocks, %lld / %lld of the whole grid", r3,
+      static_cast<long long>(three->GetNumberOfCellsCulled()), r1,
+      static_cast<long long>(one->GetNumberOfCellsCulled()));
     BVM_CHECK(three->GetNumberOfCellsInCycles() == 0, "%lld cells in cycles",
       static_cast<long long>(three->GetNumberOfCellsInCycles()));
     double maxError = 0.0;
