@@ -109,7 +109,12 @@ inline int64_t TileCount(const std::vector<CellBlock>& blocks, int edge)
   for (const CellBlock& b : blocks)
   {
     if (b.Cells[0] > 0)
-      tiles += ((b.Cells[0] + e - 1) / e) * ((b.Cells[1] + e - 1) / e) * ((b.Cells[2] + e - 1) / e);
+    {
+      int64_t t = 1;
+      for (int a = 0; a < 3; ++a)
+        t *= (std::max(b.Cells[a], 0) + e - 1) / e;
+      tiles += t;
+    }
     else
       tiles += (std::max<int64_t>(b.Count, 0) + e * e * e - 1) / (e * e * e);
   }
@@ -117,7 +122,8 @@ inline int64_t TileCount(const std::vector<CellBlock>& blocks, int edge)
 }
 
 /// The edge TileKeys uses: edge (at least 1), doubled until steps x the tiles is below 2^24,
-/// the integers a float holds exactly.
+/// the integers a float holds exactly (up to 2^20: beyond, with millions of blocks, rounding
+/// may tie keys of neighbouring steps, never reverse them).
 inline int TileEdge(int steps, const std::vector<CellBlock>& blocks, int edge)
 {
   edge = std::max(edge, 1);
@@ -134,11 +140,11 @@ inline int TileEdge(int steps, const std::vector<CellBlock>& blocks, int edge)
  * first of its block's: within a step, ready cells go tile by tile, and within a tile by cell
  * number (TopologicalOrder's tie-break). A renderer then visits bricks of edge^3 neighbouring
  * cells one after the other, the faces it keeps for a cell's neighbours read again while still
- * in its caches, instead of a whole plane of cells later (a 128^3 grid's frame took 11% less
- * with 16 steps in bricks of 8^3 than with 256 steps alone, the blunt fin's and combustor's
- * 10%). Steps still keep the keys' order (cells a step apart stay in it). The edge is doubled
- * while steps x tiles would reach 2^24 (TileEdge), so the keys stay exact; it is returned.
- * Keys outside every block, inactive or infinite, stay as they are.
+ * in its caches, instead of a whole plane of cells later (a 128^3 grid's frame took about 10%
+ * less with 32 steps in bricks of 16^3 than with 256 steps alone). Steps still keep the keys'
+ * order (cells a step apart stay in it). The edge is doubled while steps x tiles would reach
+ * 2^24 (TileEdge), so the keys stay exact; it is returned. Keys outside every block, inactive
+ * or infinite, stay as they are.
  */
 inline int TileKeys(std::vector<float>& key, const std::vector<uint8_t>& active, int steps,
   const std::vector<CellBlock>& blocks, int edge = 8)
@@ -161,7 +167,7 @@ inline int TileKeys(std::vector<float>& key, const std::vector<uint8_t>& active,
   {
     if (b.Cells[0] > 0)
     {
-      const int64_t ni = b.Cells[0], nj = b.Cells[1], nk = b.Cells[2];
+      const int64_t ni = b.Cells[0], nj = std::max(b.Cells[1], 0), nk = std::max(b.Cells[2], 0);
       const int64_t ti = (ni + e - 1) / e, tj = (nj + e - 1) / e, tk = (nk + e - 1) / e;
       for (int64_t k = 0; k < nk; ++k)
         for (int64_t j = 0; j < nj; ++j)

@@ -76,13 +76,15 @@ glm::dmat4 ToGlm(vtkMatrix4x4* m)
 
 // Steps of the depth keys of the topological order over the frame's depth range, within a
 // step bricks of DepthKeyTile^3 cells (bv::QuantizeKeys, bv::TileKeys: why the order is as
-// good). Measured on two threads: 256 steps alone took the 128^3 grid's frame 12% below the
-// exact keys (1024 or 4096 steps 8%); 16 steps in bricks of 8^3 then 11% below 256 steps
-// (blunt fin 10%, combustor 10%, LOx post 8%); 32 steps about as fast, 64 with 8^3 or 16 with
-// 16^3 or 4^3 within noise of it, 256 steps in bricks gain little (a step is about one cell
-// deep, a brick's cells in many steps).
-constexpr int DepthKeySteps = 16;
-constexpr int DepthKeyTile = 8;
+// good). Measured on two threads (harness, interleaved rounds, the fastest of each): 256
+// steps alone took the 128^3 grid's frame 12% below the exact keys (1024 or 4096 steps 8%);
+// in bricks, 16 or 32 steps of 8^3 or 16^3 cells 9-11% below 256 steps alone (blunt fin 4%,
+// 64 steps less), 256 steps in bricks little (a step is then about a cell deep, each brick's
+// cells in many steps). 16 steps misordered a few rays of the multiblock test's annulus,
+// which leave its hole and enter it again (60.7 dB against the reference, 61.9 with exact
+// keys, 256 or 32 steps): 32.
+constexpr int DepthKeySteps = 32;
+constexpr int DepthKeyTile = 16;
 
 // The faces of a VTK hexahedron by corner index, in the order -i, +i, -j, +j, -k, +k.
 const int HexFaces[6][4] = { { 0, 4, 7, 3 }, { 1, 2, 6, 5 }, { 0, 1, 5, 4 }, { 3, 7, 6, 2 },
