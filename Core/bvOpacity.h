@@ -62,6 +62,20 @@ inline double PhysicalOpacity(double alpha, double ds, double unitDistance)
 }
 
 /**
+ * The sum over i = 0..7 of x^i / (i + 1)!, so that e^x - 1 is about x times it for small x: by
+ * Estrin's scheme (pairs, then pairs of pairs), whose products are independent, where Horner's
+ * rule was a chain of eight dependent multiply-adds (the opacity of every ray segment waited on
+ * it: 8% of a combustor frame).
+ */
+inline double ExpMinusOneOverX(double x)
+{
+  const double x2 = x * x, x4 = x2 * x2;
+  const double a = 1.0 + x * (1.0 / 2), b = 1.0 / 6 + x * (1.0 / 24);
+  const double c = 1.0 / 120 + x * (1.0 / 720), d = 1.0 / 5040 + x * (1.0 / 40320);
+  return (a + x2 * b) + x4 * (c + x2 * d);
+}
+
+/**
  * 1 - e^x for x <= 0 (the opacity of a segment of optical depth -x), inline, to about 1e-9
  * relative (the opacity is composited in float; std::expm1 is a libm call, 4% of a frame):
  * Taylor to x^8 where x > -1/4, else 1 - 2^k e^r with x = k ln 2 + r, |r| <= ln 2 / 2 (Taylor
@@ -70,15 +84,7 @@ inline double PhysicalOpacity(double alpha, double ds, double unitDistance)
 inline double OneMinusExp(double x)
 {
   if (x > -0.25)
-    return -x *
-      (1.0 +
-        x *
-          (1.0 / 2 +
-            x *
-              (1.0 / 6 +
-                x *
-                  (1.0 / 24 +
-                    x * (1.0 / 120 + x * (1.0 / 720 + x * (1.0 / 5040 + x * (1.0 / 40320))))))));
+    return -x * ExpMinusOneOverX(x);
   if (!(x > -40.0))
     return x != x ? x : 1.0;
   // k = round(x / ln 2) in [-58, 0] (floor by truncation, without a libm call), 2^k from its
@@ -87,16 +93,7 @@ inline double OneMinusExp(double x)
   int k = static_cast<int>(t);
   k -= k > t ? 1 : 0;
   const double r = (x - k * 0.693147180369123816490) - k * 1.90821492927058770002e-10;
-  const double p = 1.0 +
-    r *
-      (1.0 +
-        r *
-          (1.0 / 2 +
-            r *
-              (1.0 / 6 +
-                r *
-                  (1.0 / 24 +
-                    r * (1.0 / 120 + r * (1.0 / 720 + r * (1.0 / 5040 + r * (1.0 / 40320))))))));
+  const double p = 1.0 + r * ExpMinusOneOverX(r);
   const uint64_t bits = static_cast<uint64_t>(1023 + k) << 52;
   double scale;
   std::memcpy(&scale, &bits, sizeof(scale));
