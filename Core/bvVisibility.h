@@ -100,24 +100,25 @@ struct CellBlock
   int Cells[3] = { 0, 0, 0 };
 };
 
-/// The tiles of edge cells per edge of TileKeys over all blocks: edge^3 bricks of a
+/// The tiles of edge (at least 1) cells per edge of TileKeys in block b: edge^3 bricks of a
 /// structured block (partial ones at its ends), runs of edge^3 cells of an unstructured one.
+inline int64_t BlockTiles(const CellBlock& b, int64_t edge)
+{
+  const int64_t e = std::max<int64_t>(edge, 1);
+  if (b.Cells[0] <= 0)
+    return (std::max<int64_t>(b.Count, 0) + e * e * e - 1) / (e * e * e);
+  int64_t t = 1;
+  for (int a = 0; a < 3; ++a)
+    t *= (std::max(b.Cells[a], 0) + e - 1) / e;
+  return t;
+}
+
+/// The tiles of all blocks (BlockTiles).
 inline int64_t TileCount(const std::vector<CellBlock>& blocks, int edge)
 {
-  const int64_t e = std::max(edge, 1);
   int64_t tiles = 0;
   for (const CellBlock& b : blocks)
-  {
-    if (b.Cells[0] > 0)
-    {
-      int64_t t = 1;
-      for (int a = 0; a < 3; ++a)
-        t *= (std::max(b.Cells[a], 0) + e - 1) / e;
-      tiles += t;
-    }
-    else
-      tiles += (std::max<int64_t>(b.Count, 0) + e * e * e - 1) / (e * e * e);
-  }
+    tiles += BlockTiles(b, edge);
   return tiles;
 }
 
@@ -168,7 +169,7 @@ inline int TileKeys(std::vector<float>& key, const std::vector<uint8_t>& active,
     if (b.Cells[0] > 0)
     {
       const int64_t ni = b.Cells[0], nj = std::max(b.Cells[1], 0), nk = std::max(b.Cells[2], 0);
-      const int64_t ti = (ni + e - 1) / e, tj = (nj + e - 1) / e, tk = (nk + e - 1) / e;
+      const int64_t ti = (ni + e - 1) / e, tj = (nj + e - 1) / e;
       for (int64_t k = 0; k < nk; ++k)
         for (int64_t j = 0; j < nj; ++j)
         {
@@ -178,7 +179,6 @@ inline int TileKeys(std::vector<float>& key, const std::vector<uint8_t>& active,
             for (int64_t i = i0; i < std::min(i0 + e, ni); ++i)
               set(row + i, static_cast<double>(t));
         }
-      first += ti * tj * tk;
     }
     else
     {
@@ -186,8 +186,8 @@ inline int TileKeys(std::vector<float>& key, const std::vector<uint8_t>& active,
       for (int64_t c0 = 0, t = first; c0 < n; c0 += e3, ++t)
         for (int64_t c = c0; c < std::min(c0 + e3, n); ++c)
           set(b.First + c, static_cast<double>(t));
-      first += (n + e3 - 1) / e3;
     }
+    first += BlockTiles(b, e);
   }
   return edge;
 }
