@@ -34,6 +34,14 @@ if (BEZIERVOLUME_BUILD_FUZZERS)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif ()
 
+# No contraction of a * b + c into fused multiply-adds: the renderer relies on the same bits
+# from different code paths (the Catmull-Rom fast and general paths, a face tessellated by
+# both of its cells, a strip's vertices and the lattice's), and a compiler may fuse in one path
+# and not another once the target has FMA (-march=native, x86-64-v3; GCC's default is to fuse
+# across statements). Without FMA in the target, as in the default x86-64 build, this changes
+# nothing.
+add_compile_options($<$<COMPILE_LANG_AND_ID:CXX,GNU,Clang,AppleClang>:-ffp-contract=off>)
+
 # Where the real CFD datasets live (tests skip cleanly when the folder is absent).
 set(BEZIERVOLUME_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data"
   CACHE PATH "Folder holding the PLOT3D datasets (bluntfinxyz.bin, ...)")
