@@ -524,6 +524,12 @@ public:
     this->Kept = 0;
   }
   size_t Count(long face) const { return this->Entries[static_cast<size_t>(face)].Count; }
+  /// Bytes held (the rings, the pending face and the index, as allocated).
+  size_t MemorySize() const
+  {
+    return (this->Ring.capacity() + this->Pending.capacity()) * sizeof(Fragment) +
+      this->Entries.capacity() * sizeof(Entry) + this->Index.capacity() * sizeof(long);
+  }
   /// Drops a face found (its second cell has taken it).
   void Release(long face) { this->Unindex(face); }
   /// An empty list to fill with a face's fragments, then Keep(key).
@@ -1091,6 +1097,45 @@ public:
    * FlushDeferred composites the fragments of each pixel sorted by depth. Cells do not
    * overlap, so along a ray their segments are disjoint intervals and that order is exact.
    */
+  /**
+   * Bytes of scratch the renderer holds between cells, as allocated: the per-pixel state of the
+   * largest cell box so far (113 bytes a pixel), the lattices and forward differences, the
+   * deferred fragments and both stores of faces. A renderer kept for the next frame keeps it.
+   */
+  size_t MemorySize() const
+  {
+    auto bytes = [](const auto& v)
+    { return v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type); };
+    return bytes(this->Entry) + bytes(this->Exit) + bytes(this->Prev) + bytes(this->FaceHits) +
+      bytes(this->GapStart) + bytes(this->GapEnd) + bytes(this->FaceHitCount) + bytes(this->Stamp) +
+      bytes(this->Fragments) + bytes(this->Sheet) + bytes(this->Bases[0]) + bytes(this->Bases[1]) +
+      bytes(this->Mesh) + bytes(this->ZipOuter) + bytes(this->ZipInner) + bytes(this->TileStack) +
+      this->FD.MemorySize() + this->Shared.MemorySize() + this->SharedById.MemorySize();
+  }
+  /// Frees the per-pixel state and the deferred fragments where together they hold more than
+  /// maxBytes (a cell box as large as the image, a long visibility cycle), between frames.
+  void Trim(size_t maxBytes)
+  {
+    auto bytes = [](const auto& v)
+    { return v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type); };
+    auto drop = [](auto& v) { std::decay_t<decltype(v)>().swap(v); };
+    const size_t pixels = bytes(this->Entry) + bytes(this->Exit) + bytes(this->Prev) +
+      bytes(this->FaceHits) + bytes(this->GapStart) + bytes(this->GapEnd) +
+      bytes(this->FaceHitCount) + bytes(this->Stamp);
+    if (pixels + bytes(this->Fragments) <= maxBytes)
+      return;
+    drop(this->Entry);
+    drop(this->Exit);
+    drop(this->Prev);
+    drop(this->FaceHits);
+    drop(this->GapStart);
+    drop(this->GapEnd);
+    drop(this->FaceHitCount);
+    drop(this->Stamp);
+    drop(this->Fragments);
+    this->Deferred = false;
+  }
+
   void BeginDeferred()
   {
     this->Deferred = true;

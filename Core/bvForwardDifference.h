@@ -156,6 +156,15 @@ private:
 
   int NC = 0, NU = 1, NV = 1, NW = 1;
   std::vector<double> D, Sheet, Row, T1, T2;
+
+public:
+  /// Bytes of the tables, as allocated.
+  size_t MemorySize() const
+  {
+    return (this->D.capacity() + this->Sheet.capacity() + this->Row.capacity() +
+             this->T1.capacity() + this->T2.capacity()) *
+      sizeof(double);
+  }
 };
 
 /**

@@ -298,6 +298,20 @@ public:
   std::vector<uint8_t> Active, Front, Behind;
   std::vector<int64_t> Order;
   std::vector<uint8_t> Cycle; // bv::CycleMark of each position of Order
+  // The compositing time of each image row in the last frame on more than one thread (its
+  // batches' times spread over their bands' rows), for the next frame's bands: empty when
+  // there is none of this height.
+  std::vector<double> RowCost;
+  // A compositing thread's renderer, its stores of faces kept for neighbours and its scratch,
+  // kept from frame to frame: allocated anew each frame they were first touched each frame
+  // (page faults, the rings' zeroing: 5% of a two-thread LOx post frame here).
+  struct Worker
+  {
+    bv::CellRenderer Renderer;
+    std::vector<double> Scratch;
+  };
+  std::vector<std::unique_ptr<Worker>> Workers;
+  static constexpr size_t MaxWorkerPixelBytes = size_t(16) << 20;
 
   vtkIdType NumberOfCells() const
   {
@@ -595,6 +609,17 @@ void vtkBezierVolumeMapper::ReleaseGraphicsResources(vtkWindow* win)
   {
     this->ImageDisplayHelper->ReleaseGraphicsResources(win);
   }
+  this->Internals->Workers.clear();
+  std::vector<double>().swap(this->Internals->RowCost);
+}
+
+//------------------------------------------------------------------------------
+vtkIdType vtkBezierVolumeMapper::GetScratchMemorySize()
+{
+  size_t bytes = 0;
+  for (const auto& w : this->Internals->Workers)
+    bytes += sizeof(*w) + w->Renderer.MemorySize() + w->Scratch.capacity() * sizeof(double);
+  return static_cast<vtkIdType>(bytes + this->Internals->RowCost.capacity() * sizeof(double));
 }
 
 //------------------------------------------------------------------------------
@@ -1384,9 +1409,14 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
       const size_t count = in.Order.size();
       const int initial = std::max(1, std::min(threads, H / 8));
       std::vector<int> cuts{ 0 };
-      if (initial > 1)
+      // The rows' cost: the last frame's where there is one (a steady camera turns a little
+      // from frame to frame), else the cells' box widths.
+      if (in.RowCost.size() != static_cast<size_t>(H))
+        in.RowCost.clear();
+      std::vector<double> rows;
+      if (initial > 1 && in.RowCost.empty())
       {
-        std::vector<double> rows(static_cast<size_t>(H) + 1, 0.0);
+        rows.assign(static_cast<size_t>(H) + 1, 0.0);
         for (int64_t c : in.Order)
         {
           const bv::PixelRect b = in.Box[c].Rect();
@@ -1396,13 +1426,21 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
           rows[b.Y0] += w;
           rows[b.Y1] -= w;
         }
-        double total = 0.0, run = 0.0;
+        double run = 0.0;
         for (int y = 0; y < H; ++y)
         {
           run += rows[y];
           rows[y] = run;
-          total += run;
         }
+        rows.resize(static_cast<size_t>(H));
+      }
+      else if (initial > 1)
+        rows = in.RowCost;
+      if (initial > 1)
+      {
+        double total = 0.0;
+        for (int y = 0; y < H; ++y)
+          total += rows[y];
         double acc = 0.0;
         for (int y = 0; y < H && static_cast<int>(cuts.size()) < initial; ++y)
         {
@@ -1418,9 +1456,7 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
         int Y0, Y1;
         size_t Next;
         bool Started = false, Running = false;
-        bv::CellRenderer Renderer;
         bv::RenderStatistics Stats;
-        std::vector<double> Scratch;
       };
       std::vector<std::unique_ptr<Band>> bands;
       for (size_t i = 0; i + 1 < cuts.size(); ++i)
@@ -1467,7 +1503,20 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
         std::lock_guard<std::mutex> guard(claimLock);
         if (idle > 0 && splittable(b))
         {
-          const int mid = (b.Y0 + b.Y1) / 2;
+          // At half of the band's rows' cost (MinRows at least on either side).
+          int mid = (b.Y0 + b.Y1) / 2;
+          if (!rows.empty())
+          {
+            double half = 0.0;
+            for (int y = b.Y0; y < b.Y1; ++y)
+              half += rows[y];
+            half *= 0.5;
+            double acc = 0.0;
+            int y = b.Y0;
+            while (y < b.Y1 - MinRows && acc + rows[y] <= half)
+              acc += rows[y++];
+            mid = std::max(y, b.Y0 + MinRows);
+          }
           bands.push_back(std::unique_ptr<Band>(new Band{ mid, b.Y1, b.Next }));
           b.Y1 = mid;
         }
@@ -1493,6 +1542,7 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
       std::condition_variable gate; // the workers: allowed raised, or stop
       int running = 0;
       std::exception_ptr failure;
+      std::vector<double> rowCost; // the threads' cost differences, summed
       auto advance = [&](size_t n)
       {
         const size_t v = visited.fetch_add(n) + n;
@@ -1517,23 +1567,21 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
         std::lock_guard<std::mutex> guard(claimLock);
         spare.notify_all();
       };
-      auto work = [&]()
+      auto work = [&](int thread)
       {
         try
         {
           double ctrl[256];
-          // The faces kept for neighbours: one store per thread, taken by its bands in turn
-          // (its memory allocated once a frame, not per band).
-          bv::SharedFaces faces;
-          bv::SharedFaceIds facesById;
+          // This thread's renderer and its stores of faces, taken by its bands in turn.
+          vtkInternals::Worker& worker = *in.Workers[static_cast<size_t>(thread)];
+          bv::CellRenderer& renderer = worker.Renderer;
           int64_t faceIds[6];
+          // This thread's batch times over their bands' rows (differences, for RowCost).
+          std::vector<double> cost(rows.empty() ? 0 : static_cast<size_t>(H) + 1, 0.0);
           for (Band* b = take(); b; b = take())
           {
-            bv::CellRenderer& renderer = b->Renderer;
-            faces.Reset();
-            facesById.Reset();
-            std::swap(renderer.Shared, faces);
-            std::swap(renderer.SharedById, facesById);
+            renderer.Shared.Reset();
+            renderer.SharedById.Reset();
             // Counted on this thread's stack: adjacent bands' counters share cache lines.
             bv::RenderStatistics st = b->Stats;
             for (;;)
@@ -1542,6 +1590,7 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
               const bv::PixelRect band = claim(*b, first, last);
               if (first >= last || stop.load(std::memory_order_relaxed))
                 break;
+              auto started = std::chrono::steady_clock::now();
               for (size_t o = first; o < last; ++o)
               {
                 const int64_t c = in.Order[o];
@@ -1549,21 +1598,37 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
                 if (in.Cycle[o] != bv::NotInCycle && !renderer.IsDeferred())
                   renderer.BeginDeferred();
                 if (!in.Box[c].Rect().Intersect(band).Empty() &&
-                  in.ControlPoints(c, trilinear, beta, limit, ctrl, b->Scratch))
+                  in.ControlPoints(c, trilinear, beta, limit, ctrl, worker.Scratch))
                 {
                   const long long cells = st.Cells;
                   in.FaceIds(c, faceIds);
                   renderer.RenderCell(ctrl, table, settings, frame, band, st, faceIds);
                   seen[c].fetch_or(st.Cells > cells ? 3 : 1, std::memory_order_relaxed);
+                  if (!cost.empty())
+                  {
+                    // The cell's time (and the culled cells' before it) over its rows here.
+                    const auto now = std::chrono::steady_clock::now();
+                    const bv::PixelRect r = in.Box[c].Rect().Intersect(band);
+                    const double perRow =
+                      std::chrono::duration<double>(now - started).count() / (r.Y1 - r.Y0);
+                    cost[r.Y0] += perRow;
+                    cost[r.Y1] -= perRow;
+                    started = now;
+                  }
                 }
                 if (in.Cycle[o] == bv::EndOfCycle)
                   renderer.FlushDeferred(frame);
               }
               advance((last - first) * static_cast<size_t>(band.Y1 - band.Y0));
             }
-            std::swap(renderer.Shared, faces);
-            std::swap(renderer.SharedById, facesById);
             b->Stats = st;
+          }
+          if (!cost.empty())
+          {
+            std::lock_guard<std::mutex> guard(lock);
+            rowCost.resize(cost.size(), 0.0);
+            for (size_t y = 0; y < cost.size(); ++y)
+              rowCost[y] += cost[y];
           }
         }
         catch (...)
@@ -1594,8 +1659,10 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
       try
       {
         running = workers;
+        while (in.Workers.size() < static_cast<size_t>(workers))
+          in.Workers.push_back(std::unique_ptr<vtkInternals::Worker>(new vtkInternals::Worker));
         for (int t = 0; t < workers; ++t)
-          pool.emplace_back(work);
+          pool.emplace_back(work, t);
         for (size_t reported = 0;;)
         {
           bool done = false;
@@ -1634,7 +1701,23 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
       for (std::thread& t : pool)
         t.join();
       if (failure)
+      {
+        in.Workers.clear(); // a renderer may have stopped inside a visibility cycle
         std::rethrow_exception(failure);
+      }
+      // Kept for the next frame: a renderer per thread, its per-pixel state only up to
+      // MaxWorkerPixelBytes (a cell box as large as the image frees it).
+      in.Workers.resize(static_cast<size_t>(workers));
+      for (const auto& w : in.Workers)
+        w->Renderer.Trim(vtkInternals::MaxWorkerPixelBytes);
+      in.RowCost.clear();
+      if (!stop && rowCost.size() == static_cast<size_t>(H) + 1)
+      {
+        in.RowCost.resize(static_cast<size_t>(H));
+        double run = 0.0;
+        for (int y = 0; y < H; ++y)
+          in.RowCost[y] = std::max(run += rowCost[y], 0.0);
+      }
       this->UpdateProgress(1.0);
       bv::RenderStatistics total;
       for (const auto& b : bands)

@@ -324,6 +324,16 @@ public:
   vtkIdType GetStateMemorySize();
 
   /**
+   * Bytes of the compositing threads' scratch the mapper keeps between renders, apart from
+   * GetStateMemorySize: per thread a cell renderer (the per-pixel state of the largest cell
+   * box, freed after a render beyond 16 MB) and its stores of faces kept for neighbours (at
+   * most about 18 MB), and the rows' cost of the last frame. It depends on the image and the
+   * number of threads, not on the cells; kept so that a frame does not allocate and touch it
+   * anew. ReleaseGraphicsResources frees it.
+   */
+  vtkIdType GetScratchMemorySize();
+
+  /**
    * Renders the volume into the renderer (called by vtkVolume).
    */
   void Render(vtkRenderer* ren, vtkVolume* vol) override;

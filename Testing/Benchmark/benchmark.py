@@ -66,7 +66,8 @@ def worker(scene, contender, size, data_dir, transparent_below=0.0):
                  "transparent": ours.GetNumberOfCellsTransparent(),
                  "setup_ms": ours.GetSetupTime(), "sort_ms": ours.GetSortTime(),
                  "composite_ms": ours.GetCompositeTime(), "display_ms": ours.GetDisplayTime(),
-                 "state_bytes_per_cell": ours.GetStateMemorySize() / max(1, grid.GetNumberOfCells())}
+                 "state_bytes_per_cell": ours.GetStateMemorySize() / max(1, grid.GetNumberOfCells()),
+                 "scratch_mb": ours.GetScratchMemorySize() / 2.0**20}
     def turned_frames(n):
         """Times of n frames, each after a 1 degree camera turn."""
         times = []
@@ -181,8 +182,10 @@ def table(results, meta, accuracy=None):
                 note = "1 thread %.2f s, 2 threads %.2f s (×%.2f)" % (
                     r["threads_1_s"], r["threads_2_s"], r["threads_1_s"] / r["threads_2_s"])
             if r["stats"]:
-                note += "%s%.0f B/cell state, %.1f M segments/s" % (
+                note += "%s%.0f B/cell state%s, %.1f M segments/s" % (
                     "; " if note else "", r["stats"]["state_bytes_per_cell"],
+                    " + %.0f MB scratch" % r["stats"]["scratch_mb"]
+                    if "scratch_mb" in r["stats"] else "",
                     r["stats"]["segments_per_second"] / 1e6)
                 if r["stats"].get("transparent"):
                     note += "; %d cells skipped as transparent" % r["stats"]["transparent"]

@@ -720,21 +720,42 @@ void TestThreads()
   for (vtkIdType i = 0; i < one->GetNumberOfValues(); ++i)
     sum += one->GetValue(i);
   CHECK(cells > 1000 && sum > 100.0, "threads: " << cells << " cells, image sum " << sum);
-  for (int threads : { 2, 3, 5, 16 })
+  auto same = [&](int threads, const char* when)
   {
-    mapper->SetNumberOfThreads(threads);
     CHECK(Render(mapper, property, view, many), "threads: RenderImage failed on " << threads);
     vtkIdType differ = 0;
     for (vtkIdType i = 0; i < one->GetNumberOfValues(); ++i)
       differ += one->GetValue(i) != many->GetValue(i) ? 1 : 0;
-    std::cout << threads << " threads: " << differ << " values differ from 1 thread, "
-              << mapper->GetNumberOfSamples() << " samples (1 thread: " << samples << ")\n";
-    CHECK(differ == 0, threads << " threads: " << differ << " values differ from 1 thread");
+    std::cout << threads << " threads (" << when << "): " << differ
+              << " values differ from 1 thread, " << mapper->GetNumberOfSamples()
+              << " samples (1 thread: " << samples << "), scratch "
+              << mapper->GetScratchMemorySize() << " bytes\n";
+    CHECK(differ == 0,
+      threads << " threads (" << when << "): " << differ << " values differ from 1 thread");
     CHECK(mapper->GetNumberOfCellsRendered() == cells && mapper->GetNumberOfSamples() >= samples,
       threads << " threads: " << mapper->GetNumberOfCellsRendered() << " cells, "
               << mapper->GetNumberOfSamples() << " samples; 1 thread: " << cells << ", "
               << samples);
+    // A renderer per thread is kept for the next frame, its per-pixel state bounded.
+    const vtkIdType scratch = mapper->GetScratchMemorySize();
+    CHECK(scratch > 0 && scratch < threads * (vtkIdType(48) << 20),
+      threads << " threads: scratch of " << scratch << " bytes");
+  };
+  for (int threads : { 2, 3, 5, 16 })
+  {
+    mapper->SetNumberOfThreads(threads);
+    same(threads, "first frame"); // bands cut by the cells' box widths
+    same(threads, "again");       // by the rows' times in the frame before
   }
+  // Fewer threads keep fewer renderers; released, none; the image stays the same.
+  mapper->SetNumberOfThreads(2);
+  same(2, "after 16");
+  const vtkIdType two = mapper->GetScratchMemorySize();
+  mapper->ReleaseGraphicsResources(nullptr);
+  CHECK(mapper->GetScratchMemorySize() == 0,
+    "threads: scratch of " << mapper->GetScratchMemorySize() << " bytes after release");
+  same(2, "after release");
+  CHECK(two > 0, "threads: no scratch kept on 2 threads");
 }
 
 // 7. SkipTransparentCells: opacity 0 over the lower half of the data range and near its top.
