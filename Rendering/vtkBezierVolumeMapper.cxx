@@ -1578,6 +1578,7 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
           int64_t faceIds[6];
           // This thread's batch times over their bands' rows (differences, for RowCost).
           std::vector<double> cost(rows.empty() ? 0 : static_cast<size_t>(H) + 1, 0.0);
+          std::vector<std::array<int, 2>> spans; // the rows of a batch's rendered cells
           for (Band* b = take(); b; b = take())
           {
             renderer.Shared.Reset();
@@ -1590,34 +1591,41 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
               const bv::PixelRect band = claim(*b, first, last);
               if (first >= last || stop.load(std::memory_order_relaxed))
                 break;
-              auto started = std::chrono::steady_clock::now();
+              const auto started = std::chrono::steady_clock::now();
+              spans.clear();
               for (size_t o = first; o < last; ++o)
               {
                 const int64_t c = in.Order[o];
                 // The cells of a visibility cycle: their segments sorted per pixel at its end.
                 if (in.Cycle[o] != bv::NotInCycle && !renderer.IsDeferred())
                   renderer.BeginDeferred();
-                if (!in.Box[c].Rect().Intersect(band).Empty() &&
-                  in.ControlPoints(c, trilinear, beta, limit, ctrl, worker.Scratch))
+                const bv::PixelRect r = in.Box[c].Rect().Intersect(band);
+                if (!r.Empty() && in.ControlPoints(c, trilinear, beta, limit, ctrl, worker.Scratch))
                 {
                   const long long cells = st.Cells;
                   in.FaceIds(c, faceIds);
                   renderer.RenderCell(ctrl, table, settings, frame, band, st, faceIds);
                   seen[c].fetch_or(st.Cells > cells ? 3 : 1, std::memory_order_relaxed);
                   if (!cost.empty())
-                  {
-                    // The cell's time (and the culled cells' before it) over its rows here.
-                    const auto now = std::chrono::steady_clock::now();
-                    const bv::PixelRect r = in.Box[c].Rect().Intersect(band);
-                    const double perRow =
-                      std::chrono::duration<double>(now - started).count() / (r.Y1 - r.Y0);
-                    cost[r.Y0] += perRow;
-                    cost[r.Y1] -= perRow;
-                    started = now;
-                  }
+                    spans.push_back({ r.Y0, r.Y1 });
                 }
                 if (in.Cycle[o] == bv::EndOfCycle)
                   renderer.FlushDeferred(frame);
+              }
+              if (!cost.empty() && !spans.empty())
+              {
+                // The batch's time in equal shares to its rendered cells, each over its rows
+                // here (one clock read a batch: one a cell cost 1-5% of the 128^3 frame).
+                const double share =
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - started)
+                    .count() /
+                  static_cast<double>(spans.size());
+                for (const auto& y : spans)
+                {
+                  const double perRow = share / (y[1] - y[0]);
+                  cost[y[0]] += perRow;
+                  cost[y[1]] -= perRow;
+                }
               }
               advance((last - first) * static_cast<size_t>(band.Y1 - band.Y0));
             }
