@@ -299,8 +299,8 @@ public:
   std::vector<int64_t> Order;
   std::vector<uint8_t> Cycle; // bv::CycleMark of each position of Order
   // The compositing time of each image row in the last frame on more than one thread (its
-  // batches' times spread over their bands' rows), for the next frame's bands: empty when
-  // there is none of this height.
+  // batches' times spread over their cells' rows), for the next frame's bands: empty when
+  // there is none (or none of this height).
   std::vector<double> RowCost;
   // A compositing thread's renderer, its stores of faces kept for neighbours and its scratch,
   // kept from frame to frame: allocated anew each frame they were first touched each frame
@@ -1713,12 +1713,13 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
         in.Workers.clear(); // a renderer may have stopped inside a visibility cycle
         std::rethrow_exception(failure);
       }
-      // Kept for the next frame: a renderer per thread, its per-pixel state only up to
-      // MaxWorkerPixelBytes (a cell box as large as the image frees it).
-      in.Workers.resize(static_cast<size_t>(workers));
+      // Kept for the next frames: a renderer per thread, up to the most threads a frame has
+      // used (a frame on fewer threads does not free the others' memory, to be touched anew
+      // by the next frame on more), each one's per-pixel state only up to MaxWorkerPixelBytes
+      // (a cell box as large as the image frees it). The rows' cost is replaced where this
+      // frame measured it (two threads or more, not aborted).
       for (const auto& w : in.Workers)
         w->Renderer.Trim(vtkInternals::MaxWorkerPixelBytes);
-      in.RowCost.clear();
       if (!stop && rowCost.size() == static_cast<size_t>(H) + 1)
       {
         in.RowCost.resize(static_cast<size_t>(H));

@@ -736,9 +736,10 @@ void TestThreads()
       threads << " threads: " << mapper->GetNumberOfCellsRendered() << " cells, "
               << mapper->GetNumberOfSamples() << " samples; 1 thread: " << cells << ", "
               << samples);
-    // A renderer per thread is kept for the next frame, its per-pixel state bounded.
+    // A renderer per thread is kept for the next frames (up to the most threads used), its
+    // per-pixel state bounded.
     const vtkIdType scratch = mapper->GetScratchMemorySize();
-    CHECK(scratch > 0 && scratch < threads * (vtkIdType(48) << 20),
+    CHECK(scratch > 0 && scratch < 16 * (vtkIdType(48) << 20),
       threads << " threads: scratch of " << scratch << " bytes");
   };
   for (int threads : { 2, 3, 5, 16 })
@@ -747,9 +748,14 @@ void TestThreads()
     same(threads, "first frame"); // bands cut by the cells' box widths
     same(threads, "again");       // by the rows' times in the frame before
   }
-  // Fewer threads keep fewer renderers; released, none; the image stays the same.
+  // Fewer threads, then one between two frames on two (the renderers and the rows' times are
+  // kept); released, none; the image stays the same.
   mapper->SetNumberOfThreads(2);
   same(2, "after 16");
+  mapper->SetNumberOfThreads(1);
+  same(1, "after 2");
+  mapper->SetNumberOfThreads(2);
+  same(2, "after 1");
   const vtkIdType two = mapper->GetScratchMemorySize();
   mapper->ReleaseGraphicsResources(nullptr);
   CHECK(mapper->GetScratchMemorySize() == 0,
