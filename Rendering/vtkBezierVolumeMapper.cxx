@@ -303,8 +303,9 @@ public:
   // there is none (or none of this height).
   std::vector<double> RowCost;
   // A compositing thread's renderer, its stores of faces kept for neighbours and its scratch,
-  // kept from frame to frame: allocated anew each frame they were first touched each frame
-  // (page faults, the rings' zeroing: 5% of a two-thread LOx post frame here).
+  // kept from frame to frame (made anew for each frame, their memory was allocated, zeroed and
+  // first touched each frame: page faults and the rings' zeroing, 5% of a two-thread LOx post
+  // frame here).
   struct Worker
   {
     bv::CellRenderer Renderer;
