@@ -1091,39 +1091,24 @@ public:
   }
 
   /**
-   * Deferred mode, for the cells of a visibility cycle (bvVisibility.h), which have no order
-   * front to back: between BeginDeferred and FlushDeferred, RenderCell keeps each ray segment
-   * as a fragment (pixel, start depth, colour, opacity) instead of compositing it, and
-   * FlushDeferred composites the fragments of each pixel sorted by depth. Cells do not
-   * overlap, so along a ray their segments are disjoint intervals and that order is exact.
-   */
-  /**
    * Bytes of scratch the renderer holds between cells, as allocated: the per-pixel state of the
    * largest cell box so far (113 bytes a pixel), the lattices and forward differences, the
    * deferred fragments and both stores of faces. A renderer kept for the next frame keeps it.
    */
   size_t MemorySize() const
   {
-    auto bytes = [](const auto& v)
-    { return v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type); };
-    return bytes(this->Entry) + bytes(this->Exit) + bytes(this->Prev) + bytes(this->FaceHits) +
-      bytes(this->GapStart) + bytes(this->GapEnd) + bytes(this->FaceHitCount) + bytes(this->Stamp) +
-      bytes(this->Fragments) + bytes(this->Sheet) + bytes(this->Bases[0]) + bytes(this->Bases[1]) +
-      bytes(this->Mesh) + bytes(this->ZipOuter) + bytes(this->ZipInner) + bytes(this->TileStack) +
-      this->FD.MemorySize() + this->Shared.MemorySize() + this->SharedById.MemorySize();
+    return this->PixelStateBytes() + Bytes(this->Fragments) + Bytes(this->Sheet) +
+      Bytes(this->Bases[0]) + Bytes(this->Bases[1]) + Bytes(this->Mesh) + Bytes(this->ZipOuter) +
+      Bytes(this->ZipInner) + Bytes(this->TileStack) + this->FD.MemorySize() +
+      this->Shared.MemorySize() + this->SharedById.MemorySize();
   }
   /// Frees the per-pixel state and the deferred fragments where together they hold more than
   /// maxBytes (a cell box as large as the image, a long visibility cycle), between frames.
   void Trim(size_t maxBytes)
   {
-    auto bytes = [](const auto& v)
-    { return v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type); };
-    auto drop = [](auto& v) { std::decay_t<decltype(v)>().swap(v); };
-    const size_t pixels = bytes(this->Entry) + bytes(this->Exit) + bytes(this->Prev) +
-      bytes(this->FaceHits) + bytes(this->GapStart) + bytes(this->GapEnd) +
-      bytes(this->FaceHitCount) + bytes(this->Stamp);
-    if (pixels + bytes(this->Fragments) <= maxBytes)
+    if (this->PixelStateBytes() + Bytes(this->Fragments) <= maxBytes)
       return;
+    auto drop = [](auto& v) { std::decay_t<decltype(v)>().swap(v); };
     drop(this->Entry);
     drop(this->Exit);
     drop(this->Prev);
@@ -1136,6 +1121,13 @@ public:
     this->Deferred = false;
   }
 
+  /**
+   * Deferred mode, for the cells of a visibility cycle (bvVisibility.h), which have no order
+   * front to back: between BeginDeferred and FlushDeferred, RenderCell keeps each ray segment
+   * as a fragment (pixel, start depth, colour, opacity) instead of compositing it, and
+   * FlushDeferred composites the fragments of each pixel sorted by depth. Cells do not
+   * overlap, so along a ray their segments are disjoint intervals and that order is exact.
+   */
   void BeginDeferred()
   {
     this->Deferred = true;
@@ -2304,6 +2296,18 @@ private:
   std::vector<HitCount> FaceHitCount;
   static constexpr HitCount OpenExit = 6; ///< one face hit, the exit taken from the sheets
   std::vector<int> Stamp;
+
+  template <typename T>
+  static size_t Bytes(const std::vector<T>& v)
+  {
+    return v.capacity() * sizeof(T);
+  }
+  /// Bytes of the per-pixel state (MemorySize, Trim).
+  size_t PixelStateBytes() const
+  {
+    return Bytes(this->Entry) + Bytes(this->Exit) + Bytes(this->Prev) + Bytes(this->FaceHits) +
+      Bytes(this->GapStart) + Bytes(this->GapEnd) + Bytes(this->FaceHitCount) + Bytes(this->Stamp);
+  }
 };
 
 } // namespace bv
