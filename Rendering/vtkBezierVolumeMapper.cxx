@@ -306,13 +306,19 @@ public:
   // kept from frame to frame (made anew for each frame, their memory was allocated, zeroed and
   // first touched each frame: page faults and the rings' zeroing, 5% of a two-thread LOx post
   // frame here).
+  // A renderer not used for more than IdleFrames frames in a row (the user lowered
+  // NumberOfThreads) is freed: frames that alternate thread counts keep theirs, and memory
+  // follows the threads in use.
   struct Worker
   {
     bv::CellRenderer Renderer;
     std::vector<double> Scratch;
+    uint64_t LastFrame = 0; // the frame (Frames) that used it last
   };
   std::vector<std::unique_ptr<Worker>> Workers;
+  uint64_t Frames = 0; // frames composited by the workers
   static constexpr size_t MaxWorkerPixelBytes = size_t(16) << 20;
+  static constexpr uint64_t IdleFrames = 8;
 
   vtkIdType NumberOfCells() const
   {
@@ -1670,6 +1676,9 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
         running = workers;
         while (in.Workers.size() < static_cast<size_t>(workers))
           in.Workers.push_back(std::unique_ptr<vtkInternals::Worker>(new vtkInternals::Worker));
+        ++in.Frames;
+        for (int t = 0; t < workers; ++t)
+          in.Workers[static_cast<size_t>(t)]->LastFrame = in.Frames;
         for (int t = 0; t < workers; ++t)
           pool.emplace_back(work, t);
         for (size_t reported = 0;;)
@@ -1714,11 +1723,15 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
         in.Workers.clear(); // a renderer may have stopped inside a visibility cycle
         std::rethrow_exception(failure);
       }
-      // Kept for the next frames: a renderer per thread, up to the most threads a frame has
-      // used (a frame on fewer threads does not free the others' memory, to be touched anew
-      // by the next frame on more), each one's per-pixel state only up to MaxWorkerPixelBytes
-      // (a cell box as large as the image frees it). The rows' cost is replaced where this
-      // frame measured it (two threads or more, not aborted).
+      // Kept for the next frames: a renderer per thread, up to the most threads the last
+      // IdleFrames + 1 frames have used (a frame on fewer threads does not free the others'
+      // memory, to be touched anew by the next frame on more; after IdleFrames such frames in
+      // a row it does), each one's per-pixel state only up to MaxWorkerPixelBytes (a cell box
+      // as large as the image frees it). The rows' cost is replaced where this frame measured
+      // it (two threads or more, not aborted).
+      while (
+        !in.Workers.empty() && in.Workers.back()->LastFrame + vtkInternals::IdleFrames < in.Frames)
+        in.Workers.pop_back();
       for (const auto& w : in.Workers)
         w->Renderer.Trim(vtkInternals::MaxWorkerPixelBytes);
       if (!stop && rowCost.size() == static_cast<size_t>(H) + 1)

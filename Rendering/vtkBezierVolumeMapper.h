@@ -329,7 +329,8 @@ public:
    * box, freed after a render beyond 16 MB) and its stores of faces kept for neighbours (at
    * most about 18 MB), and the rows' cost of the last frame. It depends on the image and the
    * number of threads, not on the cells; kept so that a frame does not allocate and touch it
-   * anew. ReleaseGraphicsResources frees it.
+   * anew (a thread's, unused for more than 8 renders in a row, is freed).
+   * ReleaseGraphicsResources frees it.
    */
   vtkIdType GetScratchMemorySize();
 

@@ -37,6 +37,7 @@
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace
@@ -757,6 +758,16 @@ void TestThreads()
   mapper->SetNumberOfThreads(2);
   same(2, "after 1");
   const vtkIdType two = mapper->GetScratchMemorySize();
+  // The renderer of a thread unused for more than 8 frames in a row is freed: nine frames on
+  // one thread free the second one's (where the machine runs two), the image the same.
+  mapper->SetNumberOfThreads(1);
+  for (int i = 0; i < 9; ++i)
+    same(1, "second idle");
+  const vtkIdType idle = mapper->GetScratchMemorySize();
+  CHECK(std::thread::hardware_concurrency() < 2 ? idle <= two : idle < two,
+    "threads: scratch of " << idle << " bytes after 9 frames on 1 thread, " << two
+                           << " on 2 threads");
+  mapper->SetNumberOfThreads(2);
   mapper->ReleaseGraphicsResources(nullptr);
   CHECK(mapper->GetScratchMemorySize() == 0,
     "threads: scratch of " << mapper->GetScratchMemorySize() << " bytes after release");
