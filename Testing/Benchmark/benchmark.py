@@ -93,8 +93,12 @@ def worker(scene, contender, size, data_dir, transparent_below=0.0):
     if ours is not None and contender == "bezier-tricubic":
         # Thread scaling: one thread against two, frame by frame in turn (this machine's speed
         # drifts over seconds: measured one after the other, a slow spell favoured one count).
+        # Nine pairs (five on grids of a million cells and more, whose frames take seconds):
+        # five scattered the ratio by 10% and more from run to run.
         times = {1: [], 2: []}
-        for _ in range(5):
+        pairs = 9 if grid.GetNumberOfCells() < 1000000 else 5
+        result["thread_pairs"] = pairs
+        for _ in range(pairs):
             for threads in (1, 2):
                 ours.SetNumberOfThreads(threads)
                 times[threads] += turned_frames(1)
@@ -179,8 +183,9 @@ def table(results, meta, accuracy=None):
             psnr = "%.1f" % acc["psnr"] if "psnr" in acc else "–"
             note = ""
             if "threads_1_s" in r:
-                note = "1 thread %.2f s, 2 threads %.2f s (×%.2f)" % (
-                    r["threads_1_s"], r["threads_2_s"], r["threads_1_s"] / r["threads_2_s"])
+                note = "1 thread %.2f s, 2 threads %.2f s (×%.2f, %d pairs)" % (
+                    r["threads_1_s"], r["threads_2_s"], r["threads_1_s"] / r["threads_2_s"],
+                    r.get("thread_pairs", 5))
             if r["stats"]:
                 note += "%s%.0f B/cell state%s, %.1f M segments/s" % (
                     "; " if note else "", r["stats"]["state_bytes_per_cell"],
