@@ -3,6 +3,7 @@
     pvpython Testing/Benchmark/benchmark.py [--scenes bluntfin comb post warped32 ...]
         [--contenders ...] [--size 512] [--timeout 600] [--out-dir benchmark-results]
         [--accuracy accuracy-results/results.json] [--transparent-below 0.3]
+        [--interleaved-rounds 7]
 
 Every (scene, contender) runs in its own pvpython process (clean peak-memory figures; a crash
 or timeout costs one cell of the table). Per run: first-frame time including all preprocessing
@@ -11,6 +12,12 @@ frames, each after a 1 degree camera turn), peak memory added (VmHWM after minus
 building the pipeline), and this mapper's render statistics (the phase times of its first and
 of its last steady frame). Writes results.json, results.md
 (also printed) and steady_vs_cells.png (log-log) into --out-dir.
+
+The ratios to projected tetrahedra are also measured in one process with the frames in turn
+(--interleaved-rounds rounds, each turning every camera by 1 degree and rendering this mapper
+Tricubic, Trilinear and projected tetrahedra, the order rotating from round to round): the
+separate runs above are minutes apart, and this machine's speed drifts by more than the
+margins the goals are judged by.
 
 The image error of every contender against the reference renderer is measured by
 Testing/Accuracy/accuracy.py (it takes minutes per image, too long to repeat here); pass its
@@ -107,6 +114,41 @@ def worker(scene, contender, size, data_dir, transparent_below=0.0):
     return result
 
 
+def worker_interleaved(scene, size, data_dir, rounds, transparent_below=0.0):
+    """Steady frames of this mapper (Tricubic, Trilinear) and of projected tetrahedra on the
+    same scene in one process, frame by frame in turn: per contender the frame times, and per
+    round this mapper's frame over projected tetrahedra's (their medians are the ratios)."""
+    import bv_contenders as bc
+
+    grid = bc.load_grid(scene, data_dir)
+    if isinstance(grid, str):
+        return {"skipped": grid}
+    prop = bc.make_property(grid, transparent_below)
+    names = ["bezier-tricubic", "bezier-trilinear", "projected-tetra"]
+    views = []
+    for name in names:
+        win, ren = bc.make_window(size)
+        mapper, _ = bc.make_mapper(name, grid)
+        cam = bc.add_volume(ren, mapper, prop, grid)
+        win.Render()  # the first frame: preprocessing, not timed here
+        win.WaitForCompletion()
+        views.append((name, win, cam, mapper))
+    times = {name: [] for name in names}
+    for r in range(rounds):
+        for i in range(len(views)):
+            name, win, cam, _ = views[(i + r) % len(views)]
+            cam.Azimuth(1.0)
+            t = time.perf_counter()
+            win.Render()
+            win.WaitForCompletion()
+            times[name].append(time.perf_counter() - t)
+    result = {"rounds": rounds, "times": times}
+    for name in names[:2]:
+        result[name + "_ratio"] = statistics.median(
+            a / b for a, b in zip(times[name], times["projected-tetra"]))
+    return result
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--scenes", nargs="+", default=["bluntfin", "comb", "post", "warped32"])
@@ -121,11 +163,18 @@ def main():
     parser.add_argument("--transparent-below", type=float, default=0.0, metavar="F",
                         help="opacity 0 over the lowest fraction F of the data range (default 0: "
                              "the paper's transfer function, as the accuracy script)")
+    parser.add_argument("--interleaved-rounds", type=int, default=7, metavar="N",
+                        help="rounds of the one-process ratio measurement (default 7; 0: none)")
     parser.add_argument("--worker", nargs=2, metavar=("SCENE", "CONTENDER"), help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.worker:
-        print("RESULT " + json.dumps(worker(args.worker[0], args.worker[1], args.size, args.data_dir,
-                                            args.transparent_below)))
+        if args.worker[1] == "interleaved":
+            res = worker_interleaved(args.worker[0], args.size, args.data_dir,
+                                     args.interleaved_rounds, args.transparent_below)
+        else:
+            res = worker(args.worker[0], args.worker[1], args.size, args.data_dir,
+                         args.transparent_below)
+        print("RESULT " + json.dumps(res))
         return
     os.makedirs(args.out_dir, exist_ok=True)
     results = {}
@@ -137,16 +186,29 @@ def main():
                            "--transparent-below", str(args.transparent_below)], args.timeout)
             results.setdefault(scene, {})[contender] = res
             print(scene, contender, json.dumps(res), flush=True)
+    # The one-process ratios, where the table has both sides of them.
+    interleaved = {}
+    if args.interleaved_rounds > 0 and "projected-tetra" in args.contenders and (
+            "bezier-tricubic" in args.contenders or "bezier-trilinear" in args.contenders):
+        for scene in args.scenes:
+            res = bv_contenders.run_worker(
+                __file__, ["--worker", scene, "interleaved", "--size", str(args.size),
+                           "--data-dir", args.data_dir,
+                           "--interleaved-rounds", str(args.interleaved_rounds),
+                           "--transparent-below", str(args.transparent_below)],
+                args.timeout * max(1, args.interleaved_rounds) / 2)
+            interleaved[scene] = res
+            print(scene, "interleaved", json.dumps(res), flush=True)
     meta = {"date": time.strftime("%Y-%m-%d"), "machine": platform.node(),
             "cpu_count": os.cpu_count(), "size": args.size,
             "transparent_below": args.transparent_below}
     with open(os.path.join(args.out_dir, "results.json"), "w") as f:
-        json.dump({"meta": meta, "results": results}, f, indent=1)
+        json.dump({"meta": meta, "results": results, "interleaved": interleaved}, f, indent=1)
     accuracy = {}
     if args.accuracy:
         with open(args.accuracy) as f:
             accuracy = json.load(f)["results"]
-    md = table(results, meta, accuracy)
+    md = table(results, meta, accuracy, interleaved)
     with open(os.path.join(args.out_dir, "results.md"), "w") as f:
         f.write(md)
     print(md)
@@ -164,8 +226,9 @@ ACCURACY_IMAGE = {"bezier-tricubic": "bezier-tricubic-physical-step1",
                   "bezier-trilinear": "bezier-trilinear-physical-step1"}
 
 
-def table(results, meta, accuracy=None):
+def table(results, meta, accuracy=None, interleaved=None):
     accuracy = accuracy or {}
+    interleaved = interleaved or {}
     lines = ["Benchmark %s, %s, %d cores, %d² image. Times in seconds, memory in MB; PSNR (dB) "
              "against the reference renderer (Testing/Accuracy), where measured." % (
                  meta["date"], meta["machine"], meta["cpu_count"], meta["size"]) + (
@@ -210,6 +273,21 @@ def table(results, meta, accuracy=None):
                 parts.append("%s steady %.2f, first %.2f" % (c, r["steady_s"] / pt["steady_s"],
                                                             r["first_s"] / pt["first_s"]))
         lines.append("- %s: %s" % (scene, "; ".join(parts)))
+    rows = [(scene, r) for scene, r in interleaved.items() if "times" in r]
+    if rows:
+        lines += ["", "The same ratios in one process, frames in turn (median over the rounds of "
+                  "this mapper's frame / projected tetrahedra's in the same round; in brackets "
+                  "the median frames, s):", ""]
+        for scene, r in rows:
+            med = {c: statistics.median(t) for c, t in r["times"].items()}
+            lines.append("- %s, %d rounds: bezier-tricubic %.2f, bezier-trilinear %.2f (%.3f / "
+                         "%.3f / %.3f)" % (
+                             scene, r["rounds"], r["bezier-tricubic_ratio"],
+                             r["bezier-trilinear_ratio"], med["bezier-tricubic"],
+                             med["bezier-trilinear"], med["projected-tetra"]))
+    for scene, r in interleaved.items():
+        if "times" not in r:
+            lines.append("- %s, in one process: %s" % (scene, r.get("failed", r.get("skipped"))))
     return "\n".join(lines) + "\n"
 
 
