@@ -48,6 +48,15 @@ def memory_kb(key):
     return 0
 
 
+def turned_frame(win, cam):
+    """The time of one frame of win after turning cam by 1 degree."""
+    cam.Azimuth(1.0)
+    t = time.perf_counter()
+    win.Render()
+    win.WaitForCompletion()
+    return time.perf_counter() - t
+
+
 def worker(scene, contender, size, data_dir, transparent_below=0.0):
     import bv_contenders as bc
 
@@ -77,14 +86,7 @@ def worker(scene, contender, size, data_dir, transparent_below=0.0):
                  "scratch_mb": ours.GetScratchMemorySize() / 2.0**20}
     def turned_frames(n):
         """Times of n frames, each after a 1 degree camera turn."""
-        times = []
-        for _ in range(n):
-            cam.Azimuth(1.0)
-            t = time.perf_counter()
-            win.Render()
-            win.WaitForCompletion()
-            times.append(time.perf_counter() - t)
-        return times
+        return [turned_frame(win, cam) for _ in range(n)]
 
     frames = turned_frames(5)
     if ours is not None:
@@ -137,11 +139,7 @@ def worker_interleaved(scene, size, data_dir, rounds, transparent_below=0.0):
     for r in range(rounds):
         for i in range(len(views)):
             name, win, cam, _ = views[(i + r) % len(views)]
-            cam.Azimuth(1.0)
-            t = time.perf_counter()
-            win.Render()
-            win.WaitForCompletion()
-            times[name].append(time.perf_counter() - t)
+            times[name].append(turned_frame(win, cam))
     result = {"rounds": rounds, "times": times}
     for name in names[:2]:
         result[name + "_ratio"] = statistics.median(
