@@ -815,9 +815,10 @@ public:
     // Where the cell is flat, fewer steps than one per pixel keep the chords within tolerance
     // of the curves (Flatness): the count of a direction is the smaller of the two.
     double flat[3] = { screenLen[0] * scale, screenLen[1] * scale, screenLen[2] * scale };
+    double w0 = 1e300, w1 = 0.0; // clip w of the control points (adaptive steps)
     if (settings.AdaptiveSteps && allInFront)
     {
-      double curv[3] = { 0, 0, 0 }, dcurv[3] = { 0, 0, 0 }, w0 = 1e300, w1 = 0.0;
+      double curv[3] = { 0, 0, 0 }, dcurv[3] = { 0, 0, 0 };
       for (int axis = 0; axis < 3; ++axis)
       {
         int st[3];
@@ -843,7 +844,13 @@ public:
           for (int i = 0; i < 3; ++i)
           {
             const double* p00 = oc + NC * (i + 4 * j + 16 * k);
-            Twist(p00, p00 + NC, p00 + 4 * NC, p00 + 5 * NC, 0, 1, curv, dcurv);
+            double t2, d, t;
+            TwistTerms(p00, p00 + NC, p00 + 4 * NC, p00 + 5 * NC, t2, d, t);
+            for (int dir = 0; dir < 2; ++dir)
+            {
+              curv[dir] = std::max(curv[dir], t2);
+              dcurv[dir] = std::max(dcurv[dir], d);
+            }
           }
       for (int i = 0; i < 64; ++i)
       {
@@ -865,6 +872,12 @@ public:
     const int nw = std::max(StepCount(sheets, maxSteps, allInFront),
       StepCount(scale * settings.SheetsPerDataRange * dataVar / range, maxSteps, allInFront));
     const bool tiled = nu > maxSteps || nv > maxSteps;
+    const float faceDepth = FaceDepthScale(settings, frame);
+    // Faces of one quad each, found at once (QuadFaces) where the sheets take one step across
+    // (a cell whose sheets need more, of looser tolerances, rarely has them: not tested).
+    const bool quadFaces = this->FindQuadFaces && settings.AdaptiveSteps && allInFront && nu == 1 &&
+      nv == 1 && QuadFaces(oc, rows, tf, range, faceDepth, scale, w1 / w0);
+    this->QuadCells += quadFaces ? 1 : 0;
 
     // 5. Per-pixel state of this cell over its box.
     const int bw = box.X1 - box.X0, bh = box.Y1 - box.Y0;
@@ -933,7 +946,6 @@ public:
         n = static_cast<HitCount>(std::min(n + 1, 5));
       };
     };
-    const float faceDepth = FaceDepthScale(settings, frame);
     for (int face = 0; face < 6; ++face)
     {
       const PixelRect* shareIn = share ? &clip : nullptr;
@@ -945,10 +957,10 @@ public:
         : UnknownFace;
       if (settings.Opacity == OpacityMode::PerLayer)
         this->RenderFace(frame, tf, oc, rows, n, index, scale, maxSteps, allInFront, faceRange,
-          faceDepth, box, shareIn, id, faceFragment(std::true_type{}));
+          faceDepth, quadFaces, box, shareIn, id, faceFragment(std::true_type{}));
       else
         this->RenderFace(frame, tf, oc, rows, n, index, scale, maxSteps, allInFront, faceRange,
-          faceDepth, box, shareIn, id, faceFragment(std::false_type{}));
+          faceDepth, quadFaces, box, shareIn, id, faceFragment(std::false_type{}));
     }
     // A cell that is not convex along a pixel's ray (the paper's torus: a quarter turn per
     // cell) has four face hits there: in, out, in again, out. The gap between the second and
@@ -1602,20 +1614,19 @@ private:
     dcurv = std::max(dcurv, std::fabs((a[4] + c[4]) - 2.0 * b[4]));
   }
 
-  /// Raises the curvatures of directions d0 and d1 to 3 x the twist of the net's quad p00, p10,
-  /// p01, p11 (the mixed derivative of a bicubic is 9 x its twists, its chords' error 1/4 of
-  /// that per unit step in both directions, against 3/4 M along one); curv2 squared.
-  static void Twist(const double* p00, const double* p10, const double* p01, const double* p11,
-    int d0, int d1, double* curv2, double* dcurv)
+  /// 3 x the twists of the net's quad p00, p10, p01, p11 (the mixed derivative of a bicubic is
+  /// 9 x its twists, its chords' error 1/4 of that per unit step in both directions, against
+  /// 3/4 M along one): in screen pixels (t2, squared), data (d) and view depth (depth). Summed
+  /// as (p00 + p11) - (p10 + p01), whose magnitude is the same bits in all 8 orientations of
+  /// the quad: a face's canonical net (RenderFace) and its cell's net give the same values.
+  static void TwistTerms(const double* p00, const double* p10, const double* p01, const double* p11,
+    double& t2, double& d, double& depth)
   {
-    const double x = p00[6] - p10[6] - p01[6] + p11[6], y = p00[7] - p10[7] - p01[7] + p11[7];
-    const double t2 = 9.0 * (x * x + y * y);
-    const double d = 3.0 * std::fabs(p00[4] - p10[4] - p01[4] + p11[4]);
-    for (int dir : { d0, d1 })
-    {
-      curv2[dir] = std::max(curv2[dir], t2);
-      dcurv[dir] = std::max(dcurv[dir], d);
-    }
+    auto twist = [=](int ch) { return (p00[ch] + p11[ch]) - (p10[ch] + p01[ch]); };
+    const double x = twist(6), y = twist(7);
+    t2 = 9.0 * (x * x + y * y);
+    d = 3.0 * std::fabs(twist(4));
+    depth = 3.0 * std::fabs(twist(3));
   }
 
   /**
@@ -1634,6 +1645,95 @@ private:
     double Curv[3][64];
     double DataCurv[3][64];
   };
+
+  /**
+   * True when RenderFace would find every face of the oriented solid oc one quad, flat and in
+   * front of the near plane (range >= 0): one step in both directions and along each edge.
+   * What a face's and an edge's counts grow with (FaceFlatness, growing with each argument),
+   * taken here over all six faces, bounds theirs: the largest second differences of the faces'
+   * rows in screen pixels and data (ControlRows) and view depth (DepthDifference, symmetric),
+   * the largest twist terms of the faces' nets (TwistTerms, the same bits in a face's canonical
+   * net), the clip w ratio of all 64 points (wRatio) and the extinction of all their data. Each
+   * value is the face's own arithmetic (values that are not numbers dropped alike by the
+   * maxima), so the faces skip their analysis with the same result; a face between two cells is
+   * the same quad from either. On the warped 64^3 grid at 512^2, 97% of the cells.
+   */
+  static bool QuadFaces(const double* oc, const ControlRows& rows, const TransferFunctionTable& tf,
+    double range, float depth, double scale, double wRatio)
+  {
+    if (!(range >= 0.0))
+      return false;
+    // FaceFlatness is at least Flatness, which grows with curv and dcurv: a partial maximum
+    // already too large ends the test (most cells that are not all quads end at the rows).
+    double curv = 0.0, dcurv = 0.0, ddepth = 0.0;
+    auto tooCurved = [&]()
+    {
+      return !(scale *
+          Flatness(std::sqrt(curv), dcurv, wRatio, range, FacePixelTolerance, DataTolerance) <=
+        1.0);
+    };
+    for (int axis = 0; axis < 3; ++axis)
+      for (int j = 0; j < 4; ++j)
+        for (int k = 0; k < 4; ++k)
+          if (!((j == 1 || j == 2) && (k == 1 || k == 2))) // not an interior row, on no face
+          {
+            int st[3];
+            AxisStrides(axis, st);
+            const int first = j * st[1] + k * st[2];
+            curv = std::max(curv, rows.Curv[axis][first]);
+            dcurv = std::max(dcurv, rows.DataCurv[axis][first]);
+          }
+    if (tooCurved())
+      return false;
+    const int stride[3] = { 1, 4, 16 };
+    for (int n = 0; n < 3; ++n)
+    {
+      const int sa = stride[n == 0 ? 1 : 0], sb = stride[n == 2 ? 1 : 2];
+      for (int index = 0; index < 4; index += 3)
+        for (int b = 0; b < 3; ++b)
+          for (int a = 0; a < 3; ++a)
+          {
+            const double* p00 = oc + NC * (index * stride[n] + a * sa + b * sb);
+            double t2, d, t;
+            TwistTerms(p00, p00 + NC * sa, p00 + NC * sb, p00 + NC * (sa + sb), t2, d, t);
+            curv = std::max(curv, t2);
+            dcurv = std::max(dcurv, d);
+            ddepth = std::max(ddepth, t);
+          }
+    }
+    if (tooCurved())
+      return false;
+    for (int axis = 0; axis < 3; ++axis)
+    {
+      int st[3];
+      AxisStrides(axis, st);
+      const int step = NC * st[0];
+      for (int j = 0; j < 4; ++j)
+        for (int k = 0; k < 4; ++k)
+          if (!((j == 1 || j == 2) && (k == 1 || k == 2)))
+          {
+            const double* a = oc + NC * (j * st[1] + k * st[2]);
+            double rowDdepth = 0.0;
+            DepthDifference(a, a + step, a + 2 * step, rowDdepth);
+            DepthDifference(a + step, a + 2 * step, a + 3 * step, rowDdepth);
+            ddepth = std::max(ddepth, rowDdepth);
+          }
+    }
+    auto extinction = [&]()
+    {
+      double s0 = std::numeric_limits<double>::infinity(), s1 = -s0;
+      for (int i = 0; i < 64; ++i)
+      {
+        s0 = std::min(s0, oc[NC * i + 4]);
+        s1 = std::max(s1, oc[NC * i + 4]);
+      }
+      return DataExtinction(tf, s0, s1, range);
+    };
+    return scale *
+      FaceFlatness(
+        std::sqrt(curv), dcurv, ddepth, wRatio, range, depth, tf.GetMaxExtinction(), extinction) <=
+      1.0;
+  }
 
   /**
    * Tessellates face (axis, index 0 or 3) of the oriented solid oc and scan-converts it within
@@ -1665,8 +1765,8 @@ private:
   template <typename Fragment>
   void RenderFace(const Frame& frame, const TransferFunctionTable& tf, const double* oc,
     const ControlRows& rows, int axis, int index, double scale, int maxSteps, bool allInFront,
-    double range, float depth, const PixelRect& box, const PixelRect* shareIn, int64_t faceId,
-    Fragment&& fragment)
+    double range, float depth, bool quad, const PixelRect& box, const PixelRect* shareIn,
+    int64_t faceId, Fragment&& fragment)
   {
     // Face net f(a, b), a, b in 0..3, as indices into oc.
     const int stride[3] = { 1, 4, 16 };
@@ -1744,13 +1844,19 @@ private:
         b12 = c12;
       }
     }
+    // A face its cell found one quad (quad, flatness), kept by id or not kept, needs its
+    // canonical corners only (FaceTile's quad); a face kept by its net needs the whole net.
+    const bool flatness = range >= 0.0 && allInFront;
+    const bool cornersOnly = flatness && quad && !byNet;
     int best[16];
-    for (int i = 0; i < 16; ++i)
-      best[i] = net[FaceSymmetry.At[bestSym][i]];
     double cnet[16][NF];
     for (int i = 0; i < 16; ++i)
-      for (int ch = 0; ch < NF; ++ch)
-        cnet[i][ch] = oc[NC * best[i] + ch];
+      if (!cornersOnly || i == 0 || i == 3 || i == 12 || i == 15)
+      {
+        best[i] = net[FaceSymmetry.At[bestSym][i]];
+        for (int ch = 0; ch < NF; ++ch)
+          cnet[i][ch] = oc[NC * best[i] + ch];
+      }
     // The neighbour may have kept this face: its key is the canonical net and what decides the
     // step counts, so they are only computed for a face not found.
     SharedFaces::Key key;
@@ -1768,90 +1874,98 @@ private:
     // Step counts from the face's own control polygons (one step per pixel), or fewer where
     // it is flat (range >= 0, in front of the viewer): then its edges take their own counts
     // (EdgeSteps) and are stitched to the lattice's inner vertices (ZipEdge).
-    const bool flatness = range >= 0.0 && allInFront;
     bool zipped = flatness;
-    const double diag = frame.Diagonal();
-    double len[2] = { 0, 0 }, curv[2] = { 0, 0 }, dcurv[2] = { 0, 0 }, ddepth[2] = { 0, 0 };
-    int edgeSteps[4] = { 0, 0, 0, 0 }; // the rows j = 0, 3 of each direction are the edges
-    if (allInFront)
-      for (int dir = 0; dir < 2; ++dir)
-        for (int j = 0; j < 4; ++j)
-        {
-          int q[4];
-          const double* pts[4];
-          for (int i = 0; i < 4; ++i)
-          {
-            q[i] = best[dir == 0 ? i + 4 * j : j + 4 * i];
-            pts[i] = oc + NC * q[i];
-          }
-          // The cell's measures of this row (ControlRows), summed symmetrically: the same bits
-          // whichever way the face runs along it (and EdgeSteps sums its legs so too).
-          const int step = std::abs(q[1] - q[0]);
-          const int rowAxis = step == 1 ? 0 : (step == 4 ? 1 : 2);
-          const int first = std::min(q[0], q[3]);
-          const double* d = rows.Chord[rowAxis][first];
-          len[dir] = std::max(len[dir], (d[0] + d[2]) + d[1]);
-          if (!flatness)
-            continue;
-          const double rowCurv = rows.Curv[rowAxis][first],
-                       rowDcurv = rows.DataCurv[rowAxis][first];
-          double rowDdepth = 0.0;
-          DepthDifference(pts[0], pts[1], pts[2], rowDdepth);
-          DepthDifference(pts[1], pts[2], pts[3], rowDdepth);
-          curv[dir] = std::max(curv[dir], rowCurv);
-          dcurv[dir] = std::max(dcurv[dir], rowDcurv);
-          ddepth[dir] = std::max(ddepth[dir], rowDdepth);
-          if (j == 0 || j == 3)
-            edgeSteps[2 * dir + (j == 3 ? 1 : 0)] = EdgeSteps(
-              pts, d, rowCurv, rowDcurv, rowDdepth, scale, diag, maxSteps, range, tf, depth);
-        }
-    int fn[2];
-    for (int dir = 0; dir < 2; ++dir)
-      fn[dir] = StepCount(
-        len[dir] * scale, allInFront ? StepCap(len[dir], diag, maxSteps) : maxSteps, allInFront);
-    if (flatness)
+    int edgeSteps[4] = { 1, 1, 1, 1 }; // the rows j = 0, 3 of each direction are the edges
+    int fn[2] = { 1, 1 };
+    if (flatness && quad)
+      zipped = false; // one quad, as the analysis below finds (QuadFaces)
+    else
     {
-      double faceExtinction = -1.0; // computed where the depth term needs it
-      auto extinction = [&]()
-      {
-        if (faceExtinction < 0.0)
-        {
-          double s0 = std::numeric_limits<double>::infinity(), s1 = -s0;
-          for (int i = 0; i < 16; ++i)
-          {
-            s0 = std::min(s0, oc[NC * best[i] + 4]);
-            s1 = std::max(s1, oc[NC * best[i] + 4]);
-          }
-          faceExtinction = DataExtinction(tf, s0, s1, range);
-        }
-        return faceExtinction;
-      };
-      for (int b = 0; b < 3; ++b)
-        for (int a = 0; a < 3; ++a)
-        {
-          const double* p00 = oc + NC * best[a + 4 * b];
-          const double* p10 = oc + NC * best[a + 1 + 4 * b];
-          const double* p01 = oc + NC * best[a + 4 * b + 4];
-          const double* p11 = oc + NC * best[a + 5 + 4 * b];
-          Twist(p00, p10, p01, p11, 0, 1, curv, dcurv);
-          const double t = 3.0 * std::fabs(p00[3] - p10[3] - p01[3] + p11[3]);
-          ddepth[0] = std::max(ddepth[0], t);
-          ddepth[1] = std::max(ddepth[1], t);
-        }
-      for (int dir = 0; dir < 2; ++dir)
-        fn[dir] = std::min(fn[dir],
-          StepCount(scale *
-              FaceFlatness(std::sqrt(curv[dir]), dcurv[dir], ddepth[dir], w1 / w0, range, depth,
-                tf.GetMaxExtinction(), extinction),
-            StepCap(len[dir], diag, maxSteps), true));
-      const int edgeMax = *std::max_element(edgeSteps, edgeSteps + 4);
-      // A flat face whose edges are single chords is one quad between its corners; otherwise
-      // at least 2 steps, for the lattice's inner vertices to which the edges are stitched.
-      if (fn[0] == 1 && fn[1] == 1 && edgeMax == 1)
-        zipped = false;
-      else
+      const double diag = frame.Diagonal();
+      double len[2] = { 0, 0 }, curv[2] = { 0, 0 }, dcurv[2] = { 0, 0 }, ddepth[2] = { 0, 0 };
+      if (allInFront)
         for (int dir = 0; dir < 2; ++dir)
-          fn[dir] = std::max(fn[dir], 2);
+          for (int j = 0; j < 4; ++j)
+          {
+            int q[4];
+            const double* pts[4];
+            for (int i = 0; i < 4; ++i)
+            {
+              q[i] = best[dir == 0 ? i + 4 * j : j + 4 * i];
+              pts[i] = oc + NC * q[i];
+            }
+            // The cell's measures of this row (ControlRows), summed symmetrically: the same bits
+            // whichever way the face runs along it (and EdgeSteps sums its legs so too).
+            const int step = std::abs(q[1] - q[0]);
+            const int rowAxis = step == 1 ? 0 : (step == 4 ? 1 : 2);
+            const int first = std::min(q[0], q[3]);
+            const double* d = rows.Chord[rowAxis][first];
+            len[dir] = std::max(len[dir], (d[0] + d[2]) + d[1]);
+            if (!flatness)
+              continue;
+            const double rowCurv = rows.Curv[rowAxis][first],
+                         rowDcurv = rows.DataCurv[rowAxis][first];
+            double rowDdepth = 0.0;
+            DepthDifference(pts[0], pts[1], pts[2], rowDdepth);
+            DepthDifference(pts[1], pts[2], pts[3], rowDdepth);
+            curv[dir] = std::max(curv[dir], rowCurv);
+            dcurv[dir] = std::max(dcurv[dir], rowDcurv);
+            ddepth[dir] = std::max(ddepth[dir], rowDdepth);
+            if (j == 0 || j == 3)
+              edgeSteps[2 * dir + (j == 3 ? 1 : 0)] = EdgeSteps(
+                pts, d, rowCurv, rowDcurv, rowDdepth, scale, diag, maxSteps, range, tf, depth);
+          }
+      for (int dir = 0; dir < 2; ++dir)
+        fn[dir] = StepCount(
+          len[dir] * scale, allInFront ? StepCap(len[dir], diag, maxSteps) : maxSteps, allInFront);
+      if (flatness)
+      {
+        double faceExtinction = -1.0; // computed where the depth term needs it
+        auto extinction = [&]()
+        {
+          if (faceExtinction < 0.0)
+          {
+            double s0 = std::numeric_limits<double>::infinity(), s1 = -s0;
+            for (int i = 0; i < 16; ++i)
+            {
+              s0 = std::min(s0, oc[NC * best[i] + 4]);
+              s1 = std::max(s1, oc[NC * best[i] + 4]);
+            }
+            faceExtinction = DataExtinction(tf, s0, s1, range);
+          }
+          return faceExtinction;
+        };
+        for (int b = 0; b < 3; ++b)
+          for (int a = 0; a < 3; ++a)
+          {
+            const double* p00 = oc + NC * best[a + 4 * b];
+            const double* p10 = oc + NC * best[a + 1 + 4 * b];
+            const double* p01 = oc + NC * best[a + 4 * b + 4];
+            const double* p11 = oc + NC * best[a + 5 + 4 * b];
+            double t2, d, t;
+            TwistTerms(p00, p10, p01, p11, t2, d, t);
+            for (int dir = 0; dir < 2; ++dir)
+            {
+              curv[dir] = std::max(curv[dir], t2);
+              dcurv[dir] = std::max(dcurv[dir], d);
+              ddepth[dir] = std::max(ddepth[dir], t);
+            }
+          }
+        for (int dir = 0; dir < 2; ++dir)
+          fn[dir] = std::min(fn[dir],
+            StepCount(scale *
+                FaceFlatness(std::sqrt(curv[dir]), dcurv[dir], ddepth[dir], w1 / w0, range, depth,
+                  tf.GetMaxExtinction(), extinction),
+              StepCap(len[dir], diag, maxSteps), true));
+        const int edgeMax = *std::max_element(edgeSteps, edgeSteps + 4);
+        // A flat face whose edges are single chords is one quad between its corners; otherwise
+        // at least 2 steps, for the lattice's inner vertices to which the edges are stitched.
+        if (fn[0] == 1 && fn[1] == 1 && edgeMax == 1)
+          zipped = false;
+        else
+          for (int dir = 0; dir < 2; ++dir)
+            fn[dir] = std::max(fn[dir], 2);
+      }
     }
     // A face of a smaller box is kept when its lattice has MinQuads quads at least (found
     // after its step counts, then).
@@ -2283,6 +2397,11 @@ public:
   SharedFaceIds SharedById;
   /// Faces skipped because their control points' screen box holds no pixel centre.
   long long EmptyFaces = 0;
+  /// Whether RenderCell tests a cell for faces that are all one quad (QuadFaces), which then
+  /// skip their own step analysis: the same image either way (off only to test that).
+  bool FindQuadFaces = true;
+  /// Cells whose faces QuadFaces found all one quad.
+  long long QuadCells = 0;
 
 private:
   uint64_t TableSerial = 0; // the table the kept faces were computed with

@@ -25,7 +25,10 @@
 //   ln(1 - a) = 0 everywhere in it (double and float lookups), and only such intervals are
 //   (near the data range's ends, at large offsets, and with NaN or infinite bounds);
 // - the largest extinction over a data interval bounds every lookup in it and is the largest of
-//   the entries spanning it, for tables of any size.
+//   the entries spanning it, for tables of any size;
+// - a cell whose faces the renderer finds all one quad at once (QuadFaces) gives the image of
+//   the faces' own step analysis bit for bit, in every opacity mode, with the faces' depth term
+//   binding or not, shared by id or by net or not at all.
 #include "bvCatmullRom.h"
 #include "bvCellRenderer.h"
 #include "bvRasterizer.h"
@@ -894,8 +897,73 @@ void TestMaxExtinction()
     "max extinction of an empty table");
 }
 
+// A gently warped slab with data linear in its node indices (a fiftieth of the slab's warp).
+double GentleNode(int i, int j, int k, int ch)
+{
+  if (ch == 3)
+    return 0.3 + 0.1 * i + 0.05 * j;
+  const double flat = double(ch < 2 ? (ch == 0 ? i : j) : k) / (N - 1) * (ch == 2 ? L : 1.0);
+  return flat + (bvtest::SlabNode(i, j, k, ch) - flat) / 50.0;
+}
+
+// The slab (a data ramp across it) and a gently warped one (GentleNode) in images of 8 to 96
+// pixels: their cells a pixel or two across up to a dozen, so that some, all or none have
+// faces of one quad. The quad test (CellRenderer::FindQuadFaces) on and off give the same image
+// bit for bit.
+void TestQuadFaces()
+{
+  const bv::TransferFunctionTable tf = Ramp(0.3f, 0.4f);
+  long long found[2] = { 0, 0 }, cells = 0;
+  for (int gentle = 0; gentle < 2; ++gentle)
+    for (int size : { 8, 16, 32, 96 })
+      for (int mode = 0; mode < 5; ++mode)
+        for (int share = 0; share < 3; ++share)
+        {
+          // 0: Physical; 1: Physical with a unit distance that makes the faces' depth term bind;
+          // 2: PerLayer; 3: None; 4: one step per pixel (no flatness).
+          bv::RenderSettings settings;
+          settings.Opacity = mode == 2
+            ? bv::OpacityMode::PerLayer
+            : (mode == 3 ? bv::OpacityMode::None : bv::OpacityMode::Physical);
+          settings.UnitDistance = mode == 1 ? 1e-4 : UnitDistance;
+          settings.AdaptiveSteps = mode != 4;
+          settings.ShareFaces = share != 0;
+          bv::Frame frames[2];
+          long long quads[2] = { 0, 0 };
+          for (int test = 0; test < 2; ++test)
+          {
+            SetupTopCamera(frames[test], size, size == 16);
+            bv::CellRenderer renderer;
+            renderer.FindQuadFaces = test == 1;
+            bv::RenderStatistics stats;
+            if (gentle)
+              RenderSlabCells(
+                renderer, GentleNode, tf, settings, frames[test], stats, false, share == 2);
+            else
+              RenderSlabCells(
+                renderer, SlabXNode, tf, settings, frames[test], stats, false, share == 2);
+            quads[test] = renderer.QuadCells;
+            if (test == 1)
+              cells += stats.Cells;
+          }
+          const int differ = PixelsDiffering(frames[0], frames[1]);
+          BV_CHECK(differ == 0 && quads[0] == 0,
+            "quad faces (%s slab, %d pixels, mode %d, sharing %d): %d pixels differ",
+            gentle ? "gentle" : "warped", size, mode, share, differ);
+          BV_CHECK(mode == 4 ? quads[1] == 0 : true, "quad faces without flatness: %lld", quads[1]);
+          found[gentle] += quads[1];
+        }
+  // The gentle slab's cells have faces of one quad in the smaller images, in every mode but the
+  // one without flatness; not all of them.
+  BV_CHECK(found[1] > 0 && found[0] + found[1] < cells, "cells of quad faces: %lld + %lld of %lld",
+    found[0], found[1], cells);
+  std::printf("quad faces: %lld (warped slab) + %lld (gentle slab) of %lld cells\n", found[0],
+    found[1], cells);
+}
+
 int main()
 {
+  TestQuadFaces();
   TestTransparent();
   TestMaxExtinction();
   TestBoxBounds();
