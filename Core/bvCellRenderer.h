@@ -1656,34 +1656,77 @@ private:
    * net), the clip w ratio of all 64 points (wRatio) and the extinction of all their data. Each
    * value is the face's own arithmetic (values that are not numbers dropped alike by the
    * maxima), so the faces skip their analysis with the same result; a face between two cells is
-   * the same quad from either. On the warped 64^3 grid at 512^2, 97% of the cells.
+   * the same quad from either. On the warped 64^3 grid at 512^2, 97% of the cells. False says
+   * nothing (the faces then take their own counts): a test of part of the maxima may end it.
    */
   static bool QuadFaces(const double* oc, const ControlRows& rows, const TransferFunctionTable& tf,
     double range, float depth, double scale, double wRatio)
   {
     if (!(range >= 0.0))
       return false;
-    // FaceFlatness is at least Flatness, which grows with curv and dcurv: a partial maximum
-    // already too large ends the test (most cells that are not all quads end at the rows).
-    double curv = 0.0, dcurv = 0.0, ddepth = 0.0;
-    auto tooCurved = [&]()
+    // FaceFlatness grows with each argument (and is at least Flatness): the maxima over a part
+    // already too large end the test, the edges' first, then all the faces' rows', then the
+    // twists'.
+    double curv = 0.0, dcurv = 0.0, ddepth = 0.0, ext = -1.0;
+    auto extinction = [&]()
     {
-      return !(scale *
-          Flatness(std::sqrt(curv), dcurv, wRatio, range, FacePixelTolerance, DataTolerance) <=
-        1.0);
+      if (ext < 0.0)
+      {
+        double s0 = std::numeric_limits<double>::infinity(), s1 = -s0;
+        for (int i = 0; i < 64; ++i)
+        {
+          s0 = std::min(s0, oc[NC * i + 4]);
+          s1 = std::max(s1, oc[NC * i + 4]);
+        }
+        ext = DataExtinction(tf, s0, s1, range);
+      }
+      return ext;
     };
+    auto flat = [&]()
+    {
+      return scale *
+        FaceFlatness(std::sqrt(curv), dcurv, ddepth, wRatio, range, depth, tf.GetMaxExtinction(),
+          extinction) <=
+        1.0;
+    };
+    // First the cell's 12 edges, screen and data only (no extinction): most cells that are not
+    // all quads end there.
     for (int axis = 0; axis < 3; ++axis)
+    {
+      int st[3];
+      AxisStrides(axis, st);
+      for (int j = 0; j < 4; j += 3)
+        for (int k = 0; k < 4; k += 3)
+        {
+          const int first = j * st[1] + k * st[2];
+          curv = std::max(curv, rows.Curv[axis][first]);
+          dcurv = std::max(dcurv, rows.DataCurv[axis][first]);
+        }
+    }
+    if (!(scale *
+            Flatness(std::sqrt(curv), dcurv, wRatio, range, FacePixelTolerance, DataTolerance) <=
+          1.0))
+      return false;
+    for (int axis = 0; axis < 3; ++axis)
+    {
+      int st[3];
+      AxisStrides(axis, st);
+      const int step = NC * st[0];
       for (int j = 0; j < 4; ++j)
         for (int k = 0; k < 4; ++k)
           if (!((j == 1 || j == 2) && (k == 1 || k == 2))) // not an interior row, on no face
           {
-            int st[3];
-            AxisStrides(axis, st);
             const int first = j * st[1] + k * st[2];
+            const double* a = oc + NC * first;
+            double rowDdepth = 0.0;
+            DepthDifference(a, a + step, a + 2 * step, rowDdepth);
+            DepthDifference(a + step, a + 2 * step, a + 3 * step, rowDdepth);
             curv = std::max(curv, rows.Curv[axis][first]);
             dcurv = std::max(dcurv, rows.DataCurv[axis][first]);
+            ddepth = std::max(ddepth, rowDdepth);
           }
-    if (tooCurved())
+    }
+    if (!flat())
       return false;
     const int stride[3] = { 1, 4, 16 };
     for (int n = 0; n < 3; ++n)
@@ -1701,38 +1744,7 @@ private:
             ddepth = std::max(ddepth, t);
           }
     }
-    if (tooCurved())
-      return false;
-    for (int axis = 0; axis < 3; ++axis)
-    {
-      int st[3];
-      AxisStrides(axis, st);
-      const int step = NC * st[0];
-      for (int j = 0; j < 4; ++j)
-        for (int k = 0; k < 4; ++k)
-          if (!((j == 1 || j == 2) && (k == 1 || k == 2)))
-          {
-            const double* a = oc + NC * (j * st[1] + k * st[2]);
-            double rowDdepth = 0.0;
-            DepthDifference(a, a + step, a + 2 * step, rowDdepth);
-            DepthDifference(a + step, a + 2 * step, a + 3 * step, rowDdepth);
-            ddepth = std::max(ddepth, rowDdepth);
-          }
-    }
-    auto extinction = [&]()
-    {
-      double s0 = std::numeric_limits<double>::infinity(), s1 = -s0;
-      for (int i = 0; i < 64; ++i)
-      {
-        s0 = std::min(s0, oc[NC * i + 4]);
-        s1 = std::max(s1, oc[NC * i + 4]);
-      }
-      return DataExtinction(tf, s0, s1, range);
-    };
-    return scale *
-      FaceFlatness(
-        std::sqrt(curv), dcurv, ddepth, wRatio, range, depth, tf.GetMaxExtinction(), extinction) <=
-      1.0;
+    return flat();
   }
 
   /**
