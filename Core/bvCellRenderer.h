@@ -770,6 +770,7 @@ public:
     // (ControlRows), whose rows they are.
     ControlRows rows;
     double screenLen[3] = { 0, 0, 0 }, dataVar = 0.0;
+    double chords = 0.0; // NaN where a chord is (screen positions beyond double's range)
     for (int axis = 0; axis < 3; ++axis)
     {
       int st[3];
@@ -793,6 +794,7 @@ public:
             dv += std::fabs(b[4] - a[4]);
           }
           screenLen[axis] = std::max(screenLen[axis], s);
+          chords += s;
           if (axis == 2)
             dataVar = std::max(dataVar, dv);
         }
@@ -874,9 +876,10 @@ public:
     const bool tiled = nu > maxSteps || nv > maxSteps;
     const float faceDepth = FaceDepthScale(settings, frame);
     // Faces of one quad each, found at once (QuadFaces) where the sheets take one step across
-    // (a cell whose sheets need more, of looser tolerances, rarely has them: not tested).
+    // (a cell whose sheets need more, of looser tolerances, rarely has them: not tested) and no
+    // chord is NaN (a face's edge would then take the cap, EdgeSteps).
     const bool quadFaces = this->FindQuadFaces && settings.AdaptiveSteps && allInFront && nu == 1 &&
-      nv == 1 && QuadFaces(oc, rows, tf, range, faceDepth, scale, w1 / w0);
+      nv == 1 && !std::isnan(chords) && QuadFaces(oc, rows, tf, range, faceDepth, scale, w1 / w0);
     this->QuadCells += quadFaces ? 1 : 0;
 
     // 5. Per-pixel state of this cell over its box.
