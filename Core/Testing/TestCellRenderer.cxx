@@ -913,7 +913,7 @@ double GentleNode(int i, int j, int k, int ch)
 void TestQuadFaces()
 {
   const bv::TransferFunctionTable tf = Ramp(0.3f, 0.4f);
-  long long found[2] = { 0, 0 }, cells = 0;
+  long long found[2] = { 0, 0 }, gentleModes[5] = { 0, 0, 0, 0, 0 }, cells = 0;
   for (int gentle = 0; gentle < 2; ++gentle)
     for (int size : { 8, 16, 32, 96 })
       for (int mode = 0; mode < 5; ++mode)
@@ -952,13 +952,20 @@ void TestQuadFaces()
             gentle ? "gentle" : "warped", size, mode, share, differ);
           BV_CHECK(mode == 4 ? quads[1] == 0 : true, "quad faces without flatness: %lld", quads[1]);
           found[gentle] += quads[1];
+          if (gentle)
+            gentleModes[mode] += quads[1];
         }
-  // The gentle slab's cells have faces of one quad in the smaller images, in every mode but the
-  // one without flatness; not all of them.
-  BV_CHECK(found[1] > 0 && found[0] + found[1] < cells, "cells of quad faces: %lld + %lld of %lld",
-    found[0], found[1], cells);
-  std::printf("quad faces: %lld (warped slab) + %lld (gentle slab) of %lld cells\n", found[0],
-    found[1], cells);
+  // The gentle slab's cells have faces of one quad in the smaller images in every mode with
+  // flatness, fewer where the faces' depth term holds some back (Physical: a fraction of those
+  // of None), fewer still where it binds harder (mode 1: none here); not all of them.
+  BV_CHECK(gentleModes[2] > 0 && gentleModes[3] > 0 && gentleModes[0] > 0 &&
+      gentleModes[0] < gentleModes[3] && gentleModes[1] < gentleModes[0] &&
+      found[0] + found[1] < cells,
+    "cells of quad faces: %lld + %lld of %lld (gentle slab by mode: %lld %lld %lld %lld)", found[0],
+    found[1], cells, gentleModes[0], gentleModes[1], gentleModes[2], gentleModes[3]);
+  std::printf("quad faces: %lld (warped slab) + %lld (gentle slab: %lld / %lld / %lld / %lld by "
+              "mode) of %lld cells\n",
+    found[0], found[1], gentleModes[0], gentleModes[1], gentleModes[2], gentleModes[3], cells);
 }
 
 int main()
