@@ -1165,6 +1165,23 @@ public:
   /// cell's mean edge directions (times 16).
   static void EdgeSums(const glm::dvec3* pos, glm::dvec3 edge[3])
   {
+    EdgeSumsOf([pos](int i) { return pos[i]; }, edge);
+  }
+  /// The same from the x, y, z of points of stride doubles each (RenderCell's ctrl: 4), read in
+  /// place.
+  static void EdgeSums(const double* pos, int stride, glm::dvec3 edge[3])
+  {
+    EdgeSumsOf(
+      [pos, stride](int i)
+      {
+        const double* p = pos + static_cast<ptrdiff_t>(stride) * i;
+        return glm::dvec3(p[0], p[1], p[2]);
+      },
+      edge);
+  }
+  template <typename Point>
+  static void EdgeSumsOf(Point&& at, glm::dvec3 edge[3])
+  {
     for (int axis = 0; axis < 3; ++axis)
     {
       int st[3];
@@ -1173,8 +1190,8 @@ public:
       for (int j = 0; j < 4; ++j)
         for (int k = 0; k < 4; ++k)
         {
-          const glm::dvec3* first = pos + (j * st[1] + k * st[2]);
-          edge[axis] += first[3 * st[0]] - first[0];
+          const int first = j * st[1] + k * st[2];
+          edge[axis] += at(first + 3 * st[0]) - at(first);
         }
     }
   }
@@ -1188,18 +1205,14 @@ public:
    */
   static int SheetAxis(const double* ctrl, const Frame& frame, bool& away)
   {
-    glm::dvec3 world[64];
     glm::dvec3 sum(0.0);
     for (int i = 0; i < 64; ++i)
-    {
-      world[i] = glm::dvec3(ctrl[4 * i], ctrl[4 * i + 1], ctrl[4 * i + 2]);
-      sum += world[i];
-    }
+      sum += glm::dvec3(ctrl[4 * i], ctrl[4 * i + 1], ctrl[4 * i + 2]);
     const glm::dvec3 centre(frame.WorldToView * glm::dvec4(sum / 64.0, 1.0));
     const glm::dvec3 ray =
       frame.Parallel || glm::length(centre) == 0.0 ? glm::dvec3(0, 0, -1) : glm::normalize(centre);
     glm::dvec3 edge[3];
-    EdgeSums(world, edge);
+    EdgeSums(ctrl, 4, edge);
     const glm::dmat3 linear(frame.WorldToView);
     for (int axis = 0; axis < 3; ++axis)
       edge[axis] = linear * edge[axis];
