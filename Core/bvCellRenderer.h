@@ -771,33 +771,52 @@ public:
     ControlRows rows;
     double screenLen[3] = { 0, 0, 0 }, dataVar = 0.0;
     double chords = 0.0; // NaN where a chord is (screen positions beyond double's range)
-    for (int axis = 0; axis < 3; ++axis)
+    bool measured[3] = { false, false, false };
+    // The chords of the rows along an axis, in front of the near plane (a cell reaching behind
+    // it takes the maximum anyway).
+    auto measure = [&](int axis)
     {
+      measured[axis] = true;
+      if (!allInFront)
+        return;
       int st[3];
       AxisStrides(axis, st);
       for (int j = 0; j < 4; ++j)
         for (int k = 0; k < 4; ++k)
         {
-          double s = 0.0, dv = 0.0;
+          double s = 0.0;
           const int first = j * st[1] + k * st[2];
           const double* row = oc + NC * first;
           for (int i = 0; i < 3; ++i)
           {
             const double* a = row + NC * i * st[0];
-            const double* b = a + NC * st[0];
-            if (allInFront)
-            {
-              const double d = ScreenDistance(a, b);
-              rows.Chord[axis][first][i] = d;
-              s += d;
-            }
-            dv += std::fabs(b[4] - a[4]);
+            const double d = ScreenDistance(a, a + NC * st[0]);
+            rows.Chord[axis][first][i] = d;
+            s += d;
           }
           screenLen[axis] = std::max(screenLen[axis], s);
           chords += s;
-          if (axis == 2)
-            dataVar = std::max(dataVar, dv);
         }
+    };
+    for (int j = 0; j < 4; ++j)
+      for (int i = 0; i < 4; ++i)
+      {
+        const double* row = oc + NC * (i + 4 * j);
+        double dv = 0.0;
+        for (int k = 0; k < 3; ++k)
+          dv += std::fabs(row[NC * 16 * (k + 1) + 4] - row[NC * 16 * k + 4]);
+        dataVar = std::max(dataVar, dv);
+      }
+    measure(2);
+    // With adaptive steps, a direction u or v flat enough for one step takes one whatever its
+    // chords: they are measured only where it is not, or where the faces need them (below).
+    // The w rows hold every control point: their chords finite, so is every screen position,
+    // and no chord of u or v is NaN.
+    const bool lazy = settings.AdaptiveSteps && allInFront && std::isfinite(chords);
+    if (!lazy)
+    {
+      measure(0);
+      measure(1);
     }
     const double scale = settings.StepScale > 0.0 ? settings.StepScale : 1.0;
     // A cell reaching behind the near plane has no bounded projection: it gets the maximum,
@@ -862,8 +881,13 @@ public:
       // Along w the segments of a ray sample the data: its curvature in every direction counts.
       const double dall = std::max({ dcurv[0], dcurv[1], dcurv[2] });
       for (int axis = 0; axis < 3; ++axis)
-        flat[axis] = std::min(flat[axis],
-          scale * Flatness(std::sqrt(curv[axis]), axis == 2 ? dall : dcurv[axis], w1 / w0, range));
+      {
+        const double f =
+          scale * Flatness(std::sqrt(curv[axis]), axis == 2 ? dall : dcurv[axis], w1 / w0, range);
+        if (!measured[axis] && !(f <= 1.0))
+          measure(axis);
+        flat[axis] = measured[axis] ? std::min(screenLen[axis] * scale, f) : f;
+      }
     }
     const int nu = steps(flat[0], screenLen[0]);
     const int nv = steps(flat[1], screenLen[1]);
@@ -881,6 +905,11 @@ public:
     const bool quadFaces = this->FindQuadFaces && settings.AdaptiveSteps && allInFront && nu == 1 &&
       nv == 1 && !std::isnan(chords) && QuadFaces(oc, rows, tf, range, faceDepth, scale, w1 / w0);
     this->QuadCells += quadFaces ? 1 : 0;
+    // Faces not found one quad read the chords of their rows.
+    if (!quadFaces)
+      for (int axis = 0; axis < 2; ++axis)
+        if (!measured[axis])
+          measure(axis);
 
     // 5. Per-pixel state of this cell over its box.
     const int bw = box.X1 - box.X0, bh = box.Y1 - box.Y0;
