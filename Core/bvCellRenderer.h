@@ -1825,18 +1825,27 @@ private:
     double range, float depth, bool quad, const PixelRect& box, const PixelRect* shareIn,
     int64_t faceId, Fragment&& fragment)
   {
-    // Face net f(a, b), a, b in 0..3, as indices into oc.
+    // A face its cell found one quad (quad, flatness), kept by id or not kept, is its four
+    // corners' quad (FaceTile): of its net it needs the corners only. A face kept by its net
+    // needs the whole net.
+    const bool byId = shareIn && faceId >= 0;
+    bool byNet = shareIn && faceId == UnknownFace;
+    const bool flatness = range >= 0.0 && allInFront;
+    const bool cornersOnly = flatness && quad && !byNet;
+    // Face net f(a, b), a, b in 0..3, as indices into oc (the corners alone where they do).
     const int stride[3] = { 1, 4, 16 };
     const int base = index * stride[axis], strideA = stride[axis == 0 ? 1 : 0],
               strideB = stride[axis == 2 ? 1 : 2];
     int net[16];
-    for (int b = 0; b < 4; ++b)
-      for (int a = 0; a < 4; ++a)
-        net[a + 4 * b] = base + a * strideA + b * strideB;
+    if (cornersOnly)
+      for (int i : Corners)
+        net[i] = base + (i % 4) * strideA + (i / 4) * strideB;
+    else
+      for (int b = 0; b < 4; ++b)
+        for (int a = 0; a < 4; ++a)
+          net[a + 4 * b] = base + a * strideA + b * strideB;
     // A face its cells named (faceId >= 0) is kept whatever its size and found by its id,
     // before anything of it is computed (SharedById); a face with no second cell is not kept.
-    const bool byId = shareIn && faceId >= 0;
-    bool byNet = shareIn && faceId == UnknownFace;
     FaceIdKey idKey;
     if (byId)
     {
@@ -1848,12 +1857,14 @@ private:
     // fragments: it is not computed (nor kept: its neighbour, whose box holds the same centres
     // of the face's box, skips it alike, so none is found above). Edge-on faces of thin cells:
     // 48% of the LOx post's faces, 21% of the blunt fin's. The range of clip w too, for the
-    // flatness below (the same 16 points).
+    // flatness below (the same 16 points). A face of one quad lies within its corners' box (its
+    // two triangles' vertices, within 1/512 pixel): a neighbour that computes the face anyway
+    // (not all quads) keeps it for nobody, and gives its own pixels the same triangles.
     double fx0 = 1e300, fx1 = -1e300, fy0 = 1e300, fy1 = -1e300;
     double w0 = std::numeric_limits<double>::infinity(), w1 = 0.0;
     if (allInFront)
     {
-      for (int i = 0; i < 16; ++i)
+      auto extend = [&](int i)
       {
         const double* p = oc + NC * net[i];
         fx0 = std::min(fx0, p[6]);
@@ -1862,7 +1873,13 @@ private:
         fy1 = std::max(fy1, p[7]);
         w0 = std::min(w0, p[2]);
         w1 = std::max(w1, p[2]);
-      }
+      };
+      if (cornersOnly)
+        for (int i : Corners)
+          extend(i);
+      else
+        for (int i = 0; i < 16; ++i)
+          extend(i);
       if (NoCentre(fx0, fy0, fx1, fy1, box))
       {
         ++this->EmptyFaces;
@@ -1901,19 +1918,22 @@ private:
         b12 = c12;
       }
     }
-    // A face its cell found one quad (quad, flatness), kept by id or not kept, needs its
-    // canonical corners only (FaceTile's quad); a face kept by its net needs the whole net.
-    const bool flatness = range >= 0.0 && allInFront;
-    const bool cornersOnly = flatness && quad && !byNet;
+    // The canonical net (its corners alone where they do: the symmetries map corners to
+    // corners).
     int best[16];
     double cnet[16][NF];
-    for (int i = 0; i < 16; ++i)
-      if (!cornersOnly || i == 0 || i == 3 || i == 12 || i == 15)
-      {
-        best[i] = net[FaceSymmetry.At[bestSym][i]];
-        for (int ch = 0; ch < NF; ++ch)
-          cnet[i][ch] = oc[NC * best[i] + ch];
-      }
+    auto canonical = [&](int i)
+    {
+      best[i] = net[FaceSymmetry.At[bestSym][i]];
+      for (int ch = 0; ch < NF; ++ch)
+        cnet[i][ch] = oc[NC * best[i] + ch];
+    };
+    if (cornersOnly)
+      for (int i : Corners)
+        canonical(i);
+    else
+      for (int i = 0; i < 16; ++i)
+        canonical(i);
     // The neighbour may have kept this face: its key is the canonical net and what decides the
     // step counts, so they are only computed for a face not found.
     SharedFaces::Key key;
@@ -2094,6 +2114,8 @@ private:
   /// (along b), as the first index and the stride of their four control points (RenderFace's
   /// rows j = 0, 3 of each direction, in this order).
   static constexpr int EdgeFirst[4] = { 0, 12, 0, 3 };
+  /// The corners of a 4 x 4 net, a + 4 b.
+  static constexpr int Corners[4] = { 0, 3, 12, 15 };
   static constexpr int EdgeStride[4] = { 1, 1, 4, 4 };
 
   /**
