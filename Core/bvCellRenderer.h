@@ -1004,10 +1004,8 @@ public:
     // never hit twice, and four hits are always two passages through the cell (a ray passing
     // two of its edges clips two corners).
     const bool stitched = settings.AdaptiveSteps && allInFront;
-    for (size_t l = 0; l < area; ++l)
+    auto findGap = [&](size_t l)
     {
-      if (this->FaceHitCount[l] != 4)
-        continue;
       Hit* h = &this->FaceHits[4 * l];
       std::sort(h, h + 4, [](const Hit& a, const Hit& b) { return a.D < b.D; });
       const float min = stitched ? 0.f : 0.02f * (h[3].D - h[0].D);
@@ -1016,7 +1014,14 @@ public:
         this->GapStart[l] = h[1];
         this->GapEnd[l] = h[2];
       }
-    }
+    };
+    // With interior sheets the gaps are needed before them; a cell of one sheet finds them
+    // in the pass of its last segments (8).
+    const bool sheetsWithin = nw > 1;
+    if (sheetsWithin)
+      for (size_t l = 0; l < area; ++l)
+        if (this->FaceHitCount[l] == 4)
+          findGap(l);
 
     // 7. The interior sheets (forward differences, or direct evaluation: DirectSheets); each
     // hit ends a segment.
@@ -1122,6 +1127,8 @@ public:
         const size_t l = local(x, y);
         if (this->FaceHitCount[l] == 0)
           continue;
+        if (!sheetsWithin && this->FaceHitCount[l] == 4)
+          findGap(l);
         const Hit& exit = this->Exit[l];
         Hit prev = this->Prev[l];
         if (std::isnan(prev.D))
