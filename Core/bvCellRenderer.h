@@ -518,7 +518,7 @@ public:
   /// Forgets every face, keeping the memory (for the next band on the same thread).
   void Reset()
   {
-    std::fill(this->Index.begin(), this->Index.end(), -1);
+    std::fill(this->Index.begin(), this->Index.end(), EmptySlot);
     this->Entries.clear();
     this->Head = 0;
     this->Kept = 0;
@@ -528,7 +528,7 @@ public:
   size_t MemorySize() const
   {
     return (this->Ring.capacity() + this->Pending.capacity()) * sizeof(Fragment) +
-      this->Entries.capacity() * sizeof(Entry) + this->Index.capacity() * sizeof(long);
+      this->Entries.capacity() * sizeof(Entry) + this->Index.capacity() * sizeof(uint64_t);
   }
   /// Drops a face found (its second cell has taken it).
   void Release(long face) { this->Unindex(face); }
@@ -542,7 +542,7 @@ public:
   {
     const size_t n = this->Pending.size();
     const size_t cap = std::max<size_t>(this->MaxFragments, 1);
-    const size_t faces = std::max<size_t>(this->MaxFaces, 1);
+    const size_t faces = std::min<size_t>(std::max<size_t>(this->MaxFaces, 1), size_t(1) << 31);
     if (n > cap)
     {
       if (this->Pending.capacity() > cap)
@@ -559,7 +559,7 @@ public:
       size_t slots = 2;
       while (slots < 2 * faces)
         slots *= 2;
-      this->Index.assign(slots, -1);
+      this->Index.assign(slots, EmptySlot);
       // Reserved (up to the default limits), not yet touched: the rings then grow in place,
       // without a copy that holds both the old and the new one.
       this->Ring.reserve(std::min(cap, size_t(1) << 18));
@@ -592,9 +592,9 @@ public:
     ++this->Kept;
     const size_t mask = this->Index.size() - 1;
     size_t slot = key.Hash & mask;
-    while (this->Index[slot] >= 0)
+    while (this->Index[slot] != EmptySlot)
       slot = (slot + 1) & mask;
-    this->Index[slot] = e;
+    this->Index[slot] = Slot(key.Hash, e);
     entry.Indexed = true;
   }
 
@@ -606,17 +606,28 @@ private:
     uint32_t Count = 0;
     bool Indexed = false;
   };
+  /// An index slot: the low 32 bits of its face's hash (which hold its home slot: the index
+  /// has at most 2^32 slots) above the face's entry, so that probing past other faces and
+  /// finding none reads the index alone, not their entries (on a 128^3 grid the entries of
+  /// the faces kept span megabytes: each read was a cache miss).
+  static uint64_t Slot(uint64_t hash, long e) { return (hash << 32) | static_cast<uint32_t>(e); }
+  static long SlotEntry(uint64_t slot) { return static_cast<long>(slot & 0xffffffffu); }
+  static constexpr uint64_t EmptySlot = ~uint64_t(0);
   /// The indexed face of key, intact or not, or -1.
   long Lookup(const Key& key) const
   {
     if (this->Index.empty())
       return -1;
     const size_t mask = this->Index.size() - 1;
+    const uint64_t tag = key.Hash << 32;
     for (size_t slot = key.Hash & mask;; slot = (slot + 1) & mask)
     {
-      const long e = this->Index[slot];
-      if (e < 0)
+      const uint64_t s = this->Index[slot];
+      if (s == EmptySlot)
         return -1;
+      if ((s & ~uint64_t(0xffffffffu)) != tag)
+        continue;
+      const long e = SlotEntry(s);
       const Entry& entry = this->Entries[static_cast<size_t>(e)];
       if (entry.K.Hash == key.Hash && entry.K == key)
         return e;
@@ -636,26 +647,26 @@ private:
     entry.Indexed = false;
     const size_t mask = this->Index.size() - 1;
     size_t slot = entry.K.Hash & mask;
-    while (this->Index[slot] != e)
+    while (SlotEntry(this->Index[slot]) != e)
       slot = (slot + 1) & mask;
     for (size_t next = (slot + 1) & mask;; next = (next + 1) & mask)
     {
-      const long f = this->Index[next];
-      if (f < 0)
+      const uint64_t f = this->Index[next];
+      if (f == EmptySlot)
         break;
       // f may move back to slot when its home is not within (slot, next].
-      const size_t home = this->Entries[static_cast<size_t>(f)].K.Hash & mask;
+      const size_t home = (f >> 32) & mask;
       if (((next - home) & mask) >= ((next - slot) & mask))
       {
         this->Index[slot] = f;
         slot = next;
       }
     }
-    this->Index[slot] = -1;
+    this->Index[slot] = EmptySlot;
   }
   std::vector<Fragment> Ring, Pending;
   std::vector<Entry> Entries;
-  std::vector<long> Index;
+  std::vector<uint64_t> Index;
   uint64_t Head = 0, Kept = 0;
   size_t Cap = 0, Faces = 0; // the limits the rings and index were set up for
 };

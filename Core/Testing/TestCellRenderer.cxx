@@ -697,12 +697,14 @@ void TestBoxBounds()
 // The store of shared faces on its own: faces found while kept and intact, with their own
 // fragments; not found once released, after their place in the ring of faces was taken, or
 // after their fragments were overwritten; hash collisions (the index probes linearly and
-// closes the gaps of released faces) change nothing.
-void TestSharedFacesStore()
+// closes the gaps of released faces) change nothing, whether the colliding hashes are equal
+// (scheme 0: the index's tags equal, the keys told apart by their entries) or only their home
+// slots (scheme 1: the tags tell them apart).
+void TestSharedFacesStore(int scheme)
 {
   bv::Frame frame;
   frame.Setup(8, 8, glm::dmat4(1.0), glm::dmat4(1.0));
-  auto key = [&frame](int face)
+  auto key = [&frame, scheme](int face)
   {
     double net[16][5];
     for (int i = 0; i < 16; ++i)
@@ -711,6 +713,8 @@ void TestSharedFacesStore()
     bv::SharedFaces::Key k;
     k.Set(net, true, 256, 1.0, 0.f, 1.0, frame.Bounds(), frame);
     k.Hash = static_cast<uint64_t>(face % 5); // clusters of colliding hashes
+    if (scheme == 1)
+      k.Hash += static_cast<uint64_t>(face + 1) << 12; // the same home slots, other tags
     return k;
   };
   auto keep = [&](bv::SharedFaces& store, int face, int fragments)
@@ -741,7 +745,7 @@ void TestSharedFacesStore()
   int wrong = 0;
   for (int face = 0; face < 40; ++face)
     wrong += (face % 2 == 1) != intact(store, face, face % 4);
-  BV_CHECK(wrong == 0, "store: %d of 40 faces wrong after releasing every other", wrong);
+  BV_CHECK(wrong == 0, "store %d: %d of 40 faces wrong after releasing every other", scheme, wrong);
   // 64 faces more: the 20 left give their places in the ring of 64 faces.
   for (int face = 100; face < 164; ++face)
     keep(store, face, 1);
@@ -750,16 +754,16 @@ void TestSharedFacesStore()
     wrong += store.Find(key(face)) >= 0;
   for (int face = 100; face < 164; ++face)
     wrong += !intact(store, face, 1);
-  BV_CHECK(wrong == 0, "store: %d faces wrong after the ring of faces wrapped", wrong);
+  BV_CHECK(wrong == 0, "store %d: %d faces wrong after the ring of faces wrapped", scheme, wrong);
   // A face of 990 fragments overwrites the older ones' fragments.
   keep(store, 200, 990);
   wrong = !intact(store, 200, 990);
   for (int face = 100; face < 150; ++face)
     wrong += store.Find(key(face)) >= 0;
-  BV_CHECK(wrong == 0, "store: %d faces wrong after the fragments wrapped", wrong);
+  BV_CHECK(wrong == 0, "store %d: %d faces wrong after the fragments wrapped", scheme, wrong);
   // Too many fragments for the store: not kept.
   keep(store, 300, 1001);
-  BV_CHECK(store.Find(key(300)) < 0, "store: a face larger than the store was kept");
+  BV_CHECK(store.Find(key(300)) < 0, "store %d: a face larger than the store was kept", scheme);
 }
 
 // TransferFunctionTable::Transparent: where true, every lookup in the interval composites
@@ -974,7 +978,8 @@ int main()
   TestTransparent();
   TestMaxExtinction();
   TestBoxBounds();
-  TestSharedFacesStore();
+  TestSharedFacesStore(0);
+  TestSharedFacesStore(1);
   TestSharedFaces();
   TestSharedFacesAcrossFrames();
   TestSharedFacesNewTable();
