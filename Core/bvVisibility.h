@@ -371,7 +371,8 @@ bool AcyclicOrder(int64_t n, const std::vector<float>& key, const std::vector<ui
 
 /**
  * Topological visibility order of n cells with up to 6 faces each. neighbour(c, f) is the cell
- * across face f of c or -1; front[c] has bit f set when that neighbour is in front of c (nearer
+ * across face f of c or -1, asked only for faces whose bit is set in front[c] or behind[c];
+ * front[c] has bit f set when that neighbour is in front of c (nearer
  * the viewer), behind[c] when it is behind (neither on an edge-on face). The two must agree
  * between the two cells of a face. Cells with active[c] == 0 are left out; order receives the
  * active cells front to back, ready cells nearest (smallest key) first.

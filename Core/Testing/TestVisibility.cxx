@@ -54,7 +54,16 @@ void Check(const bv::ViewPoint& view, bool blank, int steps = 0, int tile = 0)
   std::vector<int64_t> order;
   std::vector<uint8_t> cycle;
   auto nb = [&](int64_t c, int f) { return bv::StructuredNeighbour(cells, c, f); };
-  const int64_t inCycles = bv::TopologicalOrder(n, key, front, behind, active, nb, order, cycle);
+  // The order asks only across faces with a front or behind bit (the mapper's neighbours
+  // there are a stride away).
+  int unasked = 0;
+  auto asked = [&](int64_t c, int f)
+  {
+    unasked += ((front[c] | behind[c]) & (1u << f)) ? 0 : 1;
+    return nb(c, f);
+  };
+  const int64_t inCycles = bv::TopologicalOrder(n, key, front, behind, active, asked, order, cycle);
+  BV_CHECK(unasked == 0, "the order asked across %d faces without a bit", unasked);
   BV_CHECK(inCycles == 0 && cycle == std::vector<uint8_t>(order.size(), bv::NotInCycle),
     "%lld cells in cycles in a convex grid", (long long)inCycles);
   std::vector<int64_t> position(n, -1);
@@ -141,11 +150,18 @@ void CheckCycle()
   g.InFront(7, 6);
   const std::vector<float> key = { 1.f, 2.f, 3.f, 4.f, 5.f, 0.5f, 6.f, 0.1f };
   std::vector<uint8_t> active(n, 1);
-  auto nb = [&](int64_t c, int f) { return g.Nb[size_t(c)][size_t(f)]; };
+  // Asked only across faces with a front or behind bit, in the cycles' pass too.
+  int unasked = 0;
+  auto nb = [&](int64_t c, int f)
+  {
+    unasked += ((g.Front[size_t(c)] | g.Behind[size_t(c)]) & (1u << f)) ? 0 : 1;
+    return g.Nb[size_t(c)][size_t(f)];
+  };
   std::vector<int64_t> order;
   std::vector<uint8_t> cycle;
   int64_t inCycles = bv::TopologicalOrder(n, key, g.Front, g.Behind, active, nb, order, cycle);
   BV_CHECK(inCycles == 5, "%lld cells in cycles, expected 5", (long long)inCycles);
+  BV_CHECK(unasked == 0, "the order asked across %d faces without a bit", unasked);
   // Ready components by their smallest key: {3} (key 4) and {4} (5) first, then the chain
   // {4} -> {0,1,2} -> {5} -> {6,7}; a cycle's cells by key.
   const std::vector<int64_t> expect = { 3, 4, 0, 1, 2, 5, 7, 6 };
