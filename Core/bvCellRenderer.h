@@ -1855,13 +1855,7 @@ private:
     const int base = index * stride[axis], strideA = stride[axis == 0 ? 1 : 0],
               strideB = stride[axis == 2 ? 1 : 2];
     int net[16];
-    if (cornersOnly)
-      for (int i : Corners)
-        net[i] = base + (i % 4) * strideA + (i / 4) * strideB;
-    else
-      for (int b = 0; b < 4; ++b)
-        for (int a = 0; a < 4; ++a)
-          net[a + 4 * b] = base + a * strideA + b * strideB;
+    ForNet(cornersOnly, [&](int i) { net[i] = base + (i % 4) * strideA + (i / 4) * strideB; });
     // A face its cells named (faceId >= 0) is kept whatever its size and found by its id,
     // before anything of it is computed (SharedById); a face with no second cell is not kept.
     FaceIdKey idKey;
@@ -1892,12 +1886,7 @@ private:
         w0 = std::min(w0, p[2]);
         w1 = std::max(w1, p[2]);
       };
-      if (cornersOnly)
-        for (int i : Corners)
-          extend(i);
-      else
-        for (int i = 0; i < 16; ++i)
-          extend(i);
+      ForNet(cornersOnly, extend);
       if (NoCentre(fx0, fy0, fx1, fy1, box))
       {
         ++this->EmptyFaces;
@@ -1946,12 +1935,7 @@ private:
       for (int ch = 0; ch < NF; ++ch)
         cnet[i][ch] = oc[NC * best[i] + ch];
     };
-    if (cornersOnly)
-      for (int i : Corners)
-        canonical(i);
-    else
-      for (int i = 0; i < 16; ++i)
-        canonical(i);
+    ForNet(cornersOnly, canonical);
     // The neighbour may have kept this face: its key is the canonical net and what decides the
     // step counts, so they are only computed for a face not found.
     SharedFaces::Key key;
@@ -2134,6 +2118,17 @@ private:
   static constexpr int EdgeFirst[4] = { 0, 12, 0, 3 };
   /// The corners of a 4 x 4 net, a + 4 b.
   static constexpr int Corners[4] = { 0, 3, 12, 15 };
+  /// f(i) for the positions i = a + 4 b of a 4 x 4 net: its corners alone, or all 16.
+  template <typename F>
+  static void ForNet(bool cornersOnly, F&& f)
+  {
+    if (cornersOnly)
+      for (int i : Corners)
+        f(i);
+    else
+      for (int i = 0; i < 16; ++i)
+        f(i);
+  }
   static constexpr int EdgeStride[4] = { 1, 1, 4, 4 };
 
   /**
