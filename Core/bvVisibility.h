@@ -9,9 +9,10 @@
  *   eye point, which of the two is in front; a topological sort of that relation is a
  *   visibility order of a convex mesh. Ready cells are taken nearest first (a min-heap on the
  *   depth key), which also orders disconnected parts and non-convex meshes sensibly. Cells
- *   caught in visibility cycles are detected, counted and grouped: the strongly connected
- *   components of the relation are ordered instead, and a renderer composites the ray
- *   segments of a cycle's cells sorted by depth per pixel, which is exact.
+ *   caught in visibility cycles are detected, counted and grouped: once only cells behind a
+ *   cycle are left, the strongly connected components of the relation are ordered instead,
+ *   and a renderer composites the ray segments of a cycle's cells sorted by depth per pixel,
+ *   which is exact. The order can be read while it is made (TopologicalOrder's publish).
  */
 #ifndef bvVisibility_h
 #define bvVisibility_h
@@ -278,8 +279,17 @@ int64_t FrontToBackComponents(int64_t n, const std::vector<uint8_t>& behind,
   return components;
 }
 
+/// TopologicalOrder's publish callback when nothing reads the order while it is made.
+struct NoPublish
+{
+  void operator()(int64_t) const {}
+};
+
 namespace detail
 {
+/// How often (in cells) the acyclic pass of TopologicalOrder publishes its progress.
+constexpr int64_t PublishEvery = 1024;
+
 /// The ready cells of TopologicalOrder, smallest (key, cell) first. With fewer than 2^32
 /// cells, an entry is one 64-bit word: the key's bits in an order-preserving form above the
 /// cell's index, compared as one integer (the pair of a float and an index took twice the
@@ -322,14 +332,17 @@ private:
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> Heap;
 };
 
-/// The acyclic pass of TopologicalOrder, which also counts the active cells (count): false
-/// when cells are left over (a cycle).
-template <bool Packed, typename Neighbour>
-bool AcyclicOrder(int64_t n, const std::vector<float>& key, const std::vector<uint8_t>& front,
+/// The acyclic pass of TopologicalOrder, which also counts the active cells (count): order and
+/// cycle are sized to count and filled from the front, publish(k) told at least every
+/// PublishEvery cells that the first k are final. Returns the cells placed (count when there
+/// is no cycle; fewer when the rest wait on one).
+template <bool Packed, typename Neighbour, typename Publish>
+int64_t AcyclicOrder(int64_t n, const std::vector<float>& key, const std::vector<uint8_t>& front,
   const std::vector<uint8_t>& behind, const std::vector<uint8_t>& active, Neighbour& neighbour,
-  std::vector<int64_t>& order, int64_t& count)
+  std::vector<int64_t>& order, std::vector<uint8_t>& cycle, int64_t& count, Publish& publish,
+  std::vector<uint8_t>& waiting)
 {
-  std::vector<uint8_t> waiting(static_cast<size_t>(n), 0); // in-degree, <= 6
+  waiting.assign(static_cast<size_t>(n), 0); // in-degree, <= 6
   ReadyCells<Packed> ready;
   count = 0;
   for (int64_t c = 0; c < n; ++c)
@@ -349,11 +362,16 @@ bool AcyclicOrder(int64_t n, const std::vector<float>& key, const std::vector<ui
     if (d == 0)
       ready.Push(key[c], c);
   }
-  order.reserve(static_cast<size_t>(count));
+  // Sized before anything is published: the cells' places are then only written.
+  order.resize(static_cast<size_t>(count));
+  cycle.assign(static_cast<size_t>(count), NotInCycle);
+  int64_t placed = 0;
   while (!ready.Empty())
   {
     const int64_t c = ready.Pop();
-    order.push_back(c);
+    order[static_cast<size_t>(placed++)] = c;
+    if (placed % PublishEvery == 0)
+      publish(placed);
     for (int f = 0; f < 6; ++f)
     {
       if (!(behind[c] & (1u << f)))
@@ -365,7 +383,7 @@ bool AcyclicOrder(int64_t n, const std::vector<float>& key, const std::vector<ui
         ready.Push(key[m], m);
     }
   }
-  return static_cast<int64_t>(order.size()) == count;
+  return placed;
 }
 } // namespace detail
 
@@ -378,40 +396,54 @@ bool AcyclicOrder(int64_t n, const std::vector<float>& key, const std::vector<ui
  * active cells front to back, ready cells nearest (smallest key) first.
  *
  * Visibility cycles (cells each partly in front of the next, around a loop) have no order.
- * When one is met, the strongly connected components of the relation become the units of the
- * order instead (a component after every component in front of it); the cells of a component
- * of more than one cell come out together, by key, and cycle[p] marks them (InCycle, the last
- * one EndOfCycle) so that a renderer can composite their ray segments in depth order per pixel
- * (CellRenderer's deferred mode). Returns the number of cells in cycles.
+ * The cells that are not behind one come first, as above, until only cells waiting on a cycle
+ * are left; of those, the strongly connected components of the relation become the units of
+ * the order (a component after every component in front of it, ready ones by their smallest
+ * key); the cells of a component of more than one cell come out together, by key, and
+ * cycle[p] marks them (InCycle, the last one EndOfCycle) so that a renderer can composite their
+ * ray segments in depth order per pixel (CellRenderer's deferred mode). Returns the number of
+ * cells in cycles.
+ *
+ * order and cycle are sized to the number of active cells before the first cell is placed and
+ * then only written, front first: publish(k), when given, is called from this thread whenever
+ * the first k entries of both are final (at least every 1024 cells while no cycle is met, with
+ * the count of active cells at the end), so that another thread may read that many while the
+ * rest is being made (with its own synchronisation: publish must release what it hands over).
  */
-template <typename Neighbour>
+template <typename Neighbour, typename Publish = NoPublish>
 int64_t TopologicalOrder(int64_t n, const std::vector<float>& key,
   const std::vector<uint8_t>& front, const std::vector<uint8_t>& behind,
   const std::vector<uint8_t>& active, Neighbour&& neighbour, std::vector<int64_t>& order,
-  std::vector<uint8_t>& cycle)
+  std::vector<uint8_t>& cycle, Publish&& publish = Publish())
 {
-  order.clear();
-  cycle.clear();
   int64_t count = 0;
-  const bool acyclic = n <= int64_t(0xffffffff)
-    ? detail::AcyclicOrder<true>(n, key, front, behind, active, neighbour, order, count)
-    : detail::AcyclicOrder<false>(n, key, front, behind, active, neighbour, order, count);
-  if (acyclic)
+  std::vector<uint8_t> waiting;
+  const int64_t placed = n <= int64_t(0xffffffff)
+    ? detail::AcyclicOrder<true>(
+        n, key, front, behind, active, neighbour, order, cycle, count, publish, waiting)
+    : detail::AcyclicOrder<false>(
+        n, key, front, behind, active, neighbour, order, cycle, count, publish, waiting);
+  if (placed == count)
   {
-    cycle.assign(order.size(), NotInCycle);
+    publish(count);
     return 0;
   }
 
-  // A cycle: order the components instead (the common acyclic case above costs no more).
-  order.clear();
+  // A cycle: the cells left over by their components (the common acyclic case above costs no
+  // more). Those are the active cells still waiting (every cell whose count reached 0 was
+  // placed; inactive ones count 0): waiting becomes the rest's activity.
+  for (int64_t c = 0; c < n; ++c)
+    waiting[c] = waiting[c] > 0 ? 1 : 0;
+  const std::vector<uint8_t>& rest = waiting;
   std::vector<int64_t> component;
-  const int64_t nc = FrontToBackComponents(n, behind, active, neighbour, component);
-  std::vector<int64_t> start(static_cast<size_t>(nc) + 1, 0), members(static_cast<size_t>(count));
+  const int64_t nc = FrontToBackComponents(n, behind, rest, neighbour, component);
+  std::vector<int64_t> start(static_cast<size_t>(nc) + 1, 0),
+    members(static_cast<size_t>(count - placed));
   std::vector<int> inDegree(static_cast<size_t>(nc), 0);
   std::vector<float> componentKey(static_cast<size_t>(nc), std::numeric_limits<float>::infinity());
   for (int64_t c = 0; c < n; ++c)
   {
-    if (!active[c])
+    if (!rest[c])
       continue;
     const int64_t k = component[c];
     ++start[k + 1];
@@ -421,7 +453,7 @@ int64_t TopologicalOrder(int64_t n, const std::vector<float>& key,
       if (!(behind[c] & (1u << f)))
         continue;
       const int64_t m = neighbour(c, f);
-      if (m >= 0 && active[m] && component[m] != k)
+      if (m >= 0 && rest[m] && component[m] != k)
         ++inDegree[component[m]];
     }
   }
@@ -430,7 +462,7 @@ int64_t TopologicalOrder(int64_t n, const std::vector<float>& key,
   {
     std::vector<int64_t> fill(start.begin(), start.end() - 1);
     for (int64_t c = 0; c < n; ++c)
-      if (active[c])
+      if (rest[c])
         members[fill[component[c]]++] = c;
   }
   using Entry = std::pair<float, int64_t>;
@@ -439,7 +471,7 @@ int64_t TopologicalOrder(int64_t n, const std::vector<float>& key,
     if (inDegree[k] == 0)
       readyComponents.push(Entry(componentKey[k], k));
   int64_t inCycles = 0;
-  cycle.reserve(static_cast<size_t>(count));
+  size_t at = static_cast<size_t>(placed);
   while (!readyComponents.empty())
   {
     const int64_t k = readyComponents.top().second;
@@ -450,18 +482,19 @@ int64_t TopologicalOrder(int64_t n, const std::vector<float>& key,
     inCycles += size > 1 ? size : 0;
     for (auto it = first; it != last; ++it)
     {
-      order.push_back(*it);
-      cycle.push_back(size == 1 ? NotInCycle : (it + 1 == last ? EndOfCycle : InCycle));
+      order[at] = *it;
+      cycle[at++] = size == 1 ? NotInCycle : (it + 1 == last ? EndOfCycle : InCycle);
       for (int f = 0; f < 6; ++f)
       {
         if (!(behind[*it] & (1u << f)))
           continue;
         const int64_t m = neighbour(*it, f);
-        if (m >= 0 && active[m] && component[m] != k && --inDegree[component[m]] == 0)
+        if (m >= 0 && rest[m] && component[m] != k && --inDegree[component[m]] == 0)
           readyComponents.push(Entry(componentKey[component[m]], component[m]));
       }
     }
   }
+  publish(count);
   return inCycles;
 }
 

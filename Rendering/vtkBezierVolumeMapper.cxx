@@ -1364,8 +1364,11 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
       this->SetupTime = Milliseconds(t0);
       this->UpdateProgress(0.1);
 
-      // Visibility order.
+      // Visibility order: min z here; the topological order's face masks and keys here, the
+      // order itself below, made on this thread while the workers composite it (a band waits
+      // for the batch it takes to be published).
       const double t1 = vtkTimerLog::GetUniversalTime();
+      const bool streamed = this->SortMode != SORT_MIN_Z;
       if (this->SortMode == SORT_MIN_Z)
       {
         in.Order = bv::MinZOrder(in.Key);
@@ -1396,6 +1399,32 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
           blocks.push_back(cb);
         }
         bv::TileKeys(in.Key, in.Active, DepthKeySteps, blocks, DepthKeyTile);
+      }
+      // Cells to composite: the active ones (the order's length, known before it is made).
+      const size_t count = static_cast<size_t>(ncells - inactive);
+      if (!streamed)
+      {
+        this->SortTime = Milliseconds(t1);
+        this->UpdateProgress(0.2);
+      }
+      // The first `published` cells of in.Order and in.Cycle are final (bv::TopologicalOrder's
+      // publish releases them; a band acquires them before it reads them).
+      std::atomic<size_t> published{ streamed ? 0 : count };
+      std::mutex orderLock;
+      std::condition_variable ordered; // the bands waiting for cells: more published, or stop
+      auto publish = [&](int64_t k)
+      {
+        published.store(static_cast<size_t>(k), std::memory_order_release);
+        std::lock_guard<std::mutex> guard(orderLock);
+        ordered.notify_all();
+      };
+      auto sortCells = [&]()
+      {
+        auto topological = [&](auto&& neighbour)
+        {
+          this->NumberOfCellsInCycles = bv::TopologicalOrder(
+            ncells, in.Key, in.Front, in.Behind, in.Active, neighbour, in.Order, in.Cycle, publish);
+        };
         // The order asks for the neighbour across faces it has a front or behind bit for only:
         // in a single structured block with nothing joined those are its interior faces, whose
         // neighbours are the cell's index plus a stride (no division for the cell's i, j, k:
@@ -1405,19 +1434,13 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
           const int64_t ni = in.Blocks[0]->Cells[0],
                         nij = ni * static_cast<int64_t>(in.Blocks[0]->Cells[1]);
           const int64_t across[6] = { -1, 1, -ni, ni, -nij, nij };
-          this->NumberOfCellsInCycles = bv::TopologicalOrder(
-            ncells, in.Key, in.Front, in.Behind, in.Active,
-            [&across](int64_t c, int f) { return c + across[f]; }, in.Order, in.Cycle);
+          topological([&across](int64_t c, int f) { return c + across[f]; });
         }
         else
-        {
-          this->NumberOfCellsInCycles = bv::TopologicalOrder(
-            ncells, in.Key, in.Front, in.Behind, in.Active,
-            [&](int64_t c, int f) { return in.Neighbour(c, f); }, in.Order, in.Cycle);
-        }
-      }
-      this->SortTime = Milliseconds(t1);
-      this->UpdateProgress(0.2);
+          topological([&](int64_t c, int f) { return in.Neighbour(c, f); });
+        this->SortTime = Milliseconds(t1);
+        this->UpdateProgress(0.2);
+      };
 
       // Compositing: screen bands, one per thread (split by the cells' row coverage), each
       // visiting the cells in visibility order, so every pixel is composited in order by one
@@ -1426,10 +1449,8 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
       // reached on: the band hands them over between two batches of cells (never inside a
       // visibility cycle), so those rows have had the cells before that from it, and the rest
       // from the thread that took them. A cell across a cut is rendered in both bands.
-      const double t2 = vtkTimerLog::GetUniversalTime();
       const int threads = std::max(1, vtkSMPTools::GetEstimatedNumberOfThreads());
       const int H = frame.Height;
-      const size_t count = in.Order.size();
       const int initial = std::max(1, std::min(threads, H / 8));
       std::vector<int> cuts{ 0 };
       // The rows' cost: the last frame's where there is one (a steady camera turns a little
@@ -1440,8 +1461,10 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
       if (initial > 1 && in.RowCost.empty())
       {
         rows.assign(static_cast<size_t>(H) + 1, 0.0);
-        for (int64_t c : in.Order)
+        for (vtkIdType c = 0; c < ncells; ++c)
         {
+          if (!in.Active[c])
+            continue;
           const bv::PixelRect b = in.Box[c].Rect();
           if (b.Empty())
             continue;
@@ -1523,7 +1546,22 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
       // half of b's rows becomes a band of its own from here on.
       auto claim = [&](Band& b, size_t& first, size_t& last) -> bv::PixelRect
       {
+        // The order is made on the main thread meanwhile: the batch published first (b.Next is
+        // written by this thread only). Until all is, the published cells are outside cycles
+        // (a cycle's cells come in the last publication), so no batch reaches past them.
+        const size_t need = std::min(count, b.Next + Batch);
+        if (published.load(std::memory_order_acquire) < need)
+        {
+          std::unique_lock<std::mutex> guard(orderLock);
+          ordered.wait(guard,
+            [&] { return published.load(std::memory_order_acquire) >= need || stop.load(); });
+        }
         std::lock_guard<std::mutex> guard(claimLock);
+        if (published.load(std::memory_order_acquire) < need)
+        {
+          first = last = b.Next; // stopped
+          return bv::PixelRect{ 0, b.Y0, frame.Width, b.Y1 };
+        }
         if (idle > 0 && splittable(b))
         {
           // At half of the band's rows' cost (MinRows at least on either side).
@@ -1586,6 +1624,10 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
           std::lock_guard<std::mutex> guard(lock);
           stop = true;
           gate.notify_all();
+        }
+        {
+          std::lock_guard<std::mutex> guard(orderLock);
+          ordered.notify_all();
         }
         std::lock_guard<std::mutex> guard(claimLock);
         spare.notify_all();
@@ -1676,6 +1718,7 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
         wake.notify_one();
       };
       const int workers = threads;
+      double t2 = 0.0; // the compositing's start: its first worker's
       std::vector<std::thread> pool;
       pool.reserve(static_cast<size_t>(workers));
       // A joinable std::thread must not be destroyed: should this thread throw (a thread that
@@ -1695,7 +1738,20 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
         ++in.Frames;
         for (int t = 0; t < workers; ++t)
           in.Workers[static_cast<size_t>(t)]->LastFrame = in.Frames;
-        for (int t = 0; t < workers; ++t)
+        // With two threads or more, all but one composite while this thread makes the order
+        // (then the last starts): the threads asked for, no more, and the serial order (about
+        // 6% of the 128^3 frame on two) is hidden behind the compositing.
+        const int early = streamed ? workers - 1 : workers;
+        t2 = vtkTimerLog::GetUniversalTime();
+        for (int t = 0; t < early; ++t)
+          pool.emplace_back(work, t);
+        if (streamed)
+        {
+          sortCells();
+          if (early == 0)
+            t2 = vtkTimerLog::GetUniversalTime();
+        }
+        for (int t = early; t < workers; ++t)
           pool.emplace_back(work, t);
         for (size_t reported = 0;;)
         {

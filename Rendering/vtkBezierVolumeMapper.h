@@ -282,7 +282,9 @@ public:
    * redundant sheet hits skipped, cells in visibility cycles, boundary faces joined to another
    * cell's because their corners coincide (between blocks of a composite input or across a
    * seam of one grid; counted when the input cache is built), and milliseconds per phase
-   * (setup: input and tables; sort; composite; display).
+   * (setup: input and tables; sort; composite; display). With the topological sort on two
+   * threads or more the order is made while the first threads composite it: the sort's time
+   * is then within the compositing's, which counts from its first thread's start.
    */
   vtkGetMacro(NumberOfCellsRendered, vtkIdType);
   vtkGetMacro(NumberOfCellsCulled, vtkIdType);

@@ -3,7 +3,8 @@
 // warped (convex) structured grid is a permutation of the active cells that puts every cell
 // after each face neighbour in front of it, with no cycle, for perspective and parallel views
 // from many directions; blanked cells are left out. Visibility cycles: grouped as strongly
-// connected components, ordered after everything in front of them, marked. The masks decided
+// connected components, ordered after everything in front of them (and after every cell not
+// behind one), marked. The order is published in final prefixes while made. The masks decided
 // plane by plane, by parity (the mapper's threads), are the serial ones. The ready cells'
 // packed queue pops in the order of (key, cell) pairs. Keys in steps, and steps refined by
 // tiles of the grid, keep their order, and the topological order from them keeps every face
@@ -11,6 +12,7 @@
 #include "bvTestUtilities.h"
 #include "bvVisibility.h"
 
+#include <algorithm>
 #include <array>
 #include <limits>
 #include <vector>
@@ -179,6 +181,73 @@ void CheckCycle()
   BV_CHECK(
     nc == 6 && component[1] == -1 && component[6] == component[7] && component[0] != component[2],
     "%lld components, expected 6 with 6 and 7 together", (long long)nc);
+
+  // The cells not behind a cycle come first, whatever their keys: the lone cell 3, keyed after
+  // everything else now, still comes before the cycle it is not behind (ordered by components
+  // from the start, it would come last). Published once, complete.
+  active[1] = 1;
+  std::vector<float> late = key;
+  late[3] = 9.f;
+  std::vector<int64_t> published;
+  inCycles = bv::TopologicalOrder(n, late, g.Front, g.Behind, active, nb, order, cycle,
+    [&](int64_t k) { published.push_back(k); });
+  const std::vector<int64_t> lateExpect = { 4, 3, 0, 1, 2, 5, 7, 6 };
+  BV_CHECK(inCycles == 5 && order == lateExpect && cycle == marks,
+    "cycle order with a late lone cell is not 4 3 0 1 2 5 7 6");
+  BV_CHECK(published == std::vector<int64_t>{ 8 }, "the cycle's order published %zu times",
+    published.size());
+}
+
+// The order is published while it is made: at least every 1024 cells, each time a prefix of
+// the final order (the entries then read are never rewritten), the last time all of it.
+void CheckPublish()
+{
+  const int dims[3] = { 25, 21, 11 };
+  const int cells[3] = { dims[0] - 1, dims[1] - 1, dims[2] - 1 };
+  const int64_t n = int64_t(cells[0]) * cells[1] * cells[2];
+  auto point = [](int i, int j, int k)
+  { return glm::dvec3(i + 0.2 * std::sin(0.3 * j), j + 0.2 * std::cos(0.4 * k), 0.9 * k); };
+  bv::ViewPoint view;
+  view.Eye = glm::dvec3(40.0, -30.0, 50.0);
+  std::vector<uint8_t> front, behind, active(n, 1);
+  bv::StructuredFaceOrder(dims, point, view, front, behind);
+  active[7] = 0;
+  std::vector<float> key(n);
+  for (int64_t c = 0; c < n; ++c)
+  {
+    const int i = c % cells[0], j = (c / cells[0]) % cells[1], k = c / (cells[0] * cells[1]);
+    key[c] = float(glm::length(point(i, j, k) - view.Eye));
+  }
+  auto nb = [&](int64_t c, int f) { return bv::StructuredNeighbour(cells, c, f); };
+  std::vector<int64_t> order;
+  std::vector<uint8_t> cycle;
+  std::vector<std::vector<int64_t>> prefixes;
+  int wrongSize = 0;
+  const int64_t inCycles = bv::TopologicalOrder(n, key, front, behind, active, nb, order, cycle,
+    [&](int64_t k)
+    {
+      wrongSize += order.size() == size_t(n - 1) && cycle.size() == size_t(n - 1) ? 0 : 1;
+      prefixes.emplace_back(order.begin(), order.begin() + k);
+    });
+  BV_CHECK(inCycles == 0 && order.size() == size_t(n - 1), "%lld in cycles, %zu ordered",
+    (long long)inCycles, order.size());
+  BV_CHECK(wrongSize == 0, "order or cycle not sized before %d publications", wrongSize);
+  BV_CHECK(!prefixes.empty() && prefixes.back().size() == order.size(),
+    "the last publication is not the whole order");
+  size_t last = 0;
+  for (const auto& p : prefixes)
+  {
+    BV_CHECK(
+      p.size() >= last && p.size() - last <= 1024, "published %zu after %zu", p.size(), last);
+    BV_CHECK(
+      std::equal(p.begin(), p.end(), order.begin()), "a published prefix of %zu changed", p.size());
+    last = p.size();
+  }
+  // The same order as without publishing.
+  std::vector<int64_t> plain;
+  std::vector<uint8_t> plainCycle;
+  bv::TopologicalOrder(n, key, front, behind, active, nb, plain, plainCycle);
+  BV_CHECK(plain == order && plainCycle == cycle, "publishing changed the order");
 }
 
 /// The planes of each axis split by parity (StructuredFacePlanes and StructuredFacePlaneAt, as
@@ -418,6 +487,7 @@ void CheckTileKeys()
 int main()
 {
   CheckCycle();
+  CheckPublish();
   CheckReadyCells();
   CheckQuantizeKeys();
   CheckTileKeys();
