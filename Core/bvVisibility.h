@@ -538,20 +538,28 @@ void StructuredFacePlane(const int dims[3], PointFn&& point, const ViewPoint& vi
   const uint8_t up = static_cast<uint8_t>(1u << (2 * axis + 1)),
                 down = static_cast<uint8_t>(1u << (2 * axis));
   int idx[3];
+  auto at = [&](int p, int ia, int ib)
+  {
+    idx[axis] = p;
+    idx[a] = ia;
+    idx[b] = ib;
+    return point(idx[0], idx[1], idx[2]);
+  };
   for (int jb = 0; jb < cells[b]; ++jb)
+  {
+    // A face's points at ja + 1 are the next face's at ja: each node read once per row.
+    glm::dvec3 q0 = at(plane, 0, jb), q1 = at(plane, 0, jb + 1), r0 = at(plane - 1, 0, jb),
+               r1 = at(plane - 1, 0, jb + 1);
     for (int ja = 0; ja < cells[a]; ++ja)
     {
-      auto at = [&](int p, int da, int db)
-      {
-        idx[axis] = p;
-        idx[a] = ja + da;
-        idx[b] = jb + db;
-        return point(idx[0], idx[1], idx[2]);
-      };
-      const glm::dvec3 p00 = at(plane, 0, 0), p10 = at(plane, 1, 0), p11 = at(plane, 1, 1),
-                       p01 = at(plane, 0, 1);
-      const glm::dvec3 along = (p00 - at(plane - 1, 0, 0)) + (p10 - at(plane - 1, 1, 0)) +
-        (p11 - at(plane - 1, 1, 1)) + (p01 - at(plane - 1, 0, 1));
+      const glm::dvec3 p00 = q0, p01 = q1, p10 = at(plane, ja + 1, jb),
+                       p11 = at(plane, ja + 1, jb + 1);
+      const glm::dvec3 l10 = at(plane - 1, ja + 1, jb), l11 = at(plane - 1, ja + 1, jb + 1);
+      const glm::dvec3 along = (p00 - r0) + (p10 - l10) + (p11 - l11) + (p01 - r1);
+      q0 = p10;
+      q1 = p11;
+      r0 = l10;
+      r1 = l11;
       const double side = view.FaceSide(p00, p10, p11, p01, along);
       int ci[3];
       ci[axis] = plane - 1;
@@ -571,6 +579,7 @@ void StructuredFacePlane(const int dims[3], PointFn&& point, const ViewPoint& vi
         front[high] |= down;
       }
     }
+  }
 }
 
 /// The planes of axis with parity `parity` for StructuredFacePlane: count of them, the i-th

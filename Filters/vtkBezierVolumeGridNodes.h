@@ -67,6 +67,15 @@ public:
   {
     return this->Value(this->NodeId(i, j, k), ch);
   }
+  /// Channels 0-2 of node (i, j, k) (its position: NodeValue for ch 0, 1, 2).
+  void NodePosition(int i, int j, int k, double out[3]) const
+  {
+    const vtkIdType p = this->NodeId(i, j, k);
+    if (this->Referenced)
+      this->Coordinates.Get3(p, out);
+    else
+      std::copy_n(&this->Values[static_cast<size_t>(p) * this->NumberOfChannels], 3, out);
+  }
 
   const int* GetDimensions() const { return this->Dimensions; }
   int GetNumberOfChannels() const { return this->NumberOfChannels; }

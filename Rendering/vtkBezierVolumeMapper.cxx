@@ -195,8 +195,9 @@ struct vtkBezierVolumeBlock
         const int i = ci + ((v == 1 || v == 2 || v == 5 || v == 6) ? 1 : 0);
         const int j = cj + ((v == 2 || v == 3 || v == 6 || v == 7) ? 1 : 0);
         const int k = ck + (v >= 4 ? 1 : 0);
-        corner[v] = glm::dvec3(this->Nodes.NodeValue(i, j, k, 0), this->Nodes.NodeValue(i, j, k, 1),
-          this->Nodes.NodeValue(i, j, k, 2));
+        double x[3];
+        this->Nodes.NodePosition(i, j, k, x);
+        corner[v] = glm::dvec3(x[0], x[1], x[2]);
       }
       return;
     }
@@ -1002,8 +1003,9 @@ void vtkBezierVolumeMapper::vtkInternals::FaceOrder(const bv::ViewPoint& view)
       const int* dims = b.Nodes.GetDimensions();
       auto point = [&b](int i, int j, int k)
       {
-        return glm::dvec3(b.Nodes.NodeValue(i, j, k, 0), b.Nodes.NodeValue(i, j, k, 1),
-          b.Nodes.NodeValue(i, j, k, 2));
+        double x[3];
+        b.Nodes.NodePosition(i, j, k, x);
+        return glm::dvec3(x[0], x[1], x[2]);
       };
       uint8_t* front = this->Front.data() + b.Offset;
       uint8_t* behind = this->Behind.data() + b.Offset;
