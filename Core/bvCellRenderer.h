@@ -387,6 +387,9 @@ struct FaceContext
   }
 };
 
+/// The corners of a 4 x 4 face net, a + 4 b.
+inline constexpr int NetCorners[4] = { 0, 3, 12, 15 };
+
 /**
  * A face identified by its canonical control net (clip x, y, w, depth, data; its corners
  * exactly, the other 12 points by a 64-bit hash) and what decides its step counts with it, the
@@ -408,7 +411,7 @@ struct FaceNetKey
     double scale, const PixelRect& r, const Frame& frame)
   {
     int corner = 0;
-    for (int i : { 0, 3, 12, 15 })
+    for (int i : NetCorners)
     {
       for (int ch = 0; ch < 5; ++ch)
         this->Corners[corner][ch] = net[i][ch];
@@ -2116,14 +2119,12 @@ private:
   /// (along b), as the first index and the stride of their four control points (RenderFace's
   /// rows j = 0, 3 of each direction, in this order).
   static constexpr int EdgeFirst[4] = { 0, 12, 0, 3 };
-  /// The corners of a 4 x 4 net, a + 4 b.
-  static constexpr int Corners[4] = { 0, 3, 12, 15 };
   /// f(i) for the positions i = a + 4 b of a 4 x 4 net: its corners alone, or all 16.
   template <typename F>
   static void ForNet(bool cornersOnly, F&& f)
   {
     if (cornersOnly)
-      for (int i : Corners)
+      for (int i : NetCorners)
         f(i);
     else
       for (int i = 0; i < 16; ++i)
