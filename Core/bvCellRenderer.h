@@ -393,16 +393,36 @@ inline constexpr int NetCorners[4] = { 0, 3, 12, 15 };
 /**
  * A face identified by its canonical control net (clip x, y, w, depth, data; its corners
  * exactly, the other 12 points by a 64-bit hash) and what decides its step counts with it, the
- * rectangle and the image, which together determine its fragments exactly.
+ * rectangle and the image, which together determine its fragments exactly. A key is the face
+ * (Face) and what it shares with most faces of a frame (Common): a store keeps the latter once.
  */
 struct FaceNetKey
 {
-  double Corners[4][5];
-  uint64_t NetHash = 0; // the other 12 control points
-  FaceContext Context;
-  int Size[2];
-  double Near = 0.0; // the near plane decides which vertices are valid
-  uint64_t Hash = 0;
+  struct Face
+  {
+    double Corners[4][5];
+    uint64_t NetHash; // the other 12 control points
+    bool operator==(const Face& o) const
+    {
+      return this->NetHash == o.NetHash &&
+        std::memcmp(this->Corners, o.Corners, sizeof(this->Corners)) == 0;
+    }
+  };
+  struct Common
+  {
+    FaceContext Context;
+    int Size[2];
+    double Near; // the near plane decides which vertices are valid
+    bool operator==(const Common& o) const
+    {
+      return this->Context == o.Context &&
+        std::memcmp(this->Size, o.Size, sizeof(this->Size)) == 0 &&
+        std::memcmp(&this->Near, &o.Near, sizeof(this->Near)) == 0;
+    }
+  };
+  Face F;
+  Common C;
+  uint64_t Hash = 0; // of the face
   /// The canonical net and what, with it, decides the face's step counts and fragments:
   /// the cell's flatness range (< 0 without), depth tolerance, step scale and cap, whether it lies
   /// in front of the near plane, the rectangle and the frame.
@@ -414,7 +434,7 @@ struct FaceNetKey
     for (int i : NetCorners)
     {
       for (int ch = 0; ch < 5; ++ch)
-        this->Corners[corner][ch] = net[i][ch];
+        this->F.Corners[corner][ch] = net[i][ch];
       ++corner;
     }
     // The other 12 points by a multiplicative hash of their words: each step is a
@@ -427,43 +447,46 @@ struct FaceNetKey
         std::memcpy(&w, &net[i][ch], sizeof(w));
         h = (h ^ w) * 0xff51afd7ed558ccdull;
       }
-    this->NetHash = h ^ (h >> 32);
-    this->Context.Set(allInFront, maxSteps, range, depth, scale, r);
-    this->Size[0] = frame.Width;
-    this->Size[1] = frame.Height;
-    this->Near = frame.NearDepth;
+    this->F.NetHash = h ^ (h >> 32);
+    this->C.Context.Set(allInFront, maxSteps, range, depth, scale, r);
+    this->C.Size[0] = frame.Width;
+    this->C.Size[1] = frame.Height;
+    this->C.Near = frame.NearDepth;
     uint64_t c;
-    std::memcpy(&c, &this->Corners[0][0], sizeof(c));
-    this->Hash = this->NetHash ^ (c * 0xc4ceb9fe1a85ec53ull);
+    std::memcpy(&c, &this->F.Corners[0][0], sizeof(c));
+    this->Hash = this->F.NetHash ^ (c * 0xc4ceb9fe1a85ec53ull);
   }
-  bool operator==(const FaceNetKey& o) const
-  {
-    return this->NetHash == o.NetHash &&
-      std::memcmp(this->Corners, o.Corners, sizeof(this->Corners)) == 0 &&
-      this->Context == o.Context && std::memcmp(this->Size, o.Size, sizeof(this->Size)) == 0 &&
-      std::memcmp(&this->Near, &o.Near, sizeof(this->Near)) == 0;
-  }
+  bool operator==(const FaceNetKey& o) const { return this->F == o.F && this->C == o.C; }
 };
 
 /**
  * A face identified by the id its cells gave it (RenderCell's faceIds: the same in both cells
  * of the face, no other face's within the frame) and what, with its control net, decides its
  * fragments: the frame (its Serial), the cell's step cap and near-plane state, the flatness
- * range and depth tolerance, the step scale and the rectangle. 64 bytes, against FaceNetKey's 232:
- * the store's working set stays in cache when every face is kept.
+ * range and depth tolerance, the step scale and the rectangle (Common: the same for the faces
+ * of a band, kept once by a store, whose entries are then 32 bytes).
  */
 struct FaceIdKey
 {
-  int64_t Id = -1;
-  uint64_t Serial = 0;
-  FaceContext Context;
-  uint64_t Hash = 0;
+  using Face = int64_t;
+  struct Common
+  {
+    uint64_t Serial;
+    FaceContext Context;
+    bool operator==(const Common& o) const
+    {
+      return this->Serial == o.Serial && this->Context == o.Context;
+    }
+  };
+  Face F = -1;
+  Common C;
+  uint64_t Hash = 0; // of the id
   void Set(int64_t id, bool allInFront, int maxSteps, double range, float depth, double scale,
     const PixelRect& r, const Frame& frame)
   {
-    this->Id = id;
-    this->Serial = frame.Serial;
-    this->Context.Set(allInFront, maxSteps, range, depth, scale, r);
+    this->F = id;
+    this->C.Serial = frame.Serial;
+    this->C.Context.Set(allInFront, maxSteps, range, depth, scale, r);
     // Runs of 2^16 ids (ids of cells next to each other in the grid) keep their order in the
     // index, the runs scattered: the visibility order takes neighbouring cells in turn, whose
     // faces are then looked up and kept in the same few cache lines.
@@ -471,10 +494,7 @@ struct FaceIdKey
     const uint64_t h = (u >> 16) * 0x9e3779b97f4a7c15ull;
     this->Hash = u + (h ^ (h >> 32));
   }
-  bool operator==(const FaceIdKey& o) const
-  {
-    return this->Id == o.Id && this->Serial == o.Serial && this->Context == o.Context;
-  }
+  bool operator==(const FaceIdKey& o) const { return this->F == o.F && this->C == o.C; }
 };
 
 /**
@@ -495,7 +515,7 @@ public:
   /// of more fragments is not kept.
   size_t MaxFragments = size_t(1) << 18;
   /// Faces kept at most, also in a ring: by default 16 k by control net (their entries
-  /// 4 MB), 64 k by id (5 MB; the faces between the cells rendered and those to come, about
+  /// 3 MB), 64 k by id (2 MB; the faces between the cells rendered and those to come, about
   /// three per cell of a grid's cross-section, stay kept on a 128^3 grid).
   size_t MaxFaces = std::is_same<KeyT, FaceIdKey>::value ? size_t(1) << 16 : size_t(1) << 14;
   /// Faces given back to their second cell.
@@ -511,7 +531,7 @@ public:
   /// while keeping and finding faces once the rings have grown.
   long Find(const Key& key) const
   {
-    const long e = this->Lookup(key);
+    const long e = this->Lookup(key, this->CommonOf(key));
     return e >= 0 && this->Intact(e) ? e : -1;
   }
   const Fragment* Fragments(long face) const
@@ -523,6 +543,7 @@ public:
   {
     std::fill(this->Index.begin(), this->Index.end(), EmptySlot);
     this->Entries.clear();
+    this->Commons.clear();
     this->Head = 0;
     this->Kept = 0;
   }
@@ -531,7 +552,8 @@ public:
   size_t MemorySize() const
   {
     return (this->Ring.capacity() + this->Pending.capacity()) * sizeof(Fragment) +
-      this->Entries.capacity() * sizeof(Entry) + this->Index.capacity() * sizeof(uint64_t);
+      this->Entries.capacity() * sizeof(Entry) + this->Index.capacity() * sizeof(uint64_t) +
+      this->Commons.capacity() * sizeof(typename Key::Common);
   }
   /// Drops a face found (its second cell has taken it).
   void Release(long face) { this->Unindex(face); }
@@ -568,7 +590,8 @@ public:
       this->Ring.reserve(std::min(cap, size_t(1) << 18));
       this->Entries.reserve(std::min(faces, size_t(1) << 16));
     }
-    const long old = this->Lookup(key);
+    const uint32_t common = this->CommonOf(key, true);
+    const long old = this->Lookup(key, common);
     if (old >= 0)
     {
       if (this->Intact(old))
@@ -588,7 +611,9 @@ public:
     else if (this->Entries[static_cast<size_t>(e)].Indexed)
       this->Unindex(e); // the oldest face gives its place
     Entry& entry = this->Entries[static_cast<size_t>(e)];
-    entry.K = key;
+    entry.F = key.F;
+    entry.Common = common;
+    entry.HashLow = static_cast<uint32_t>(key.Hash);
     entry.Start = this->Head;
     entry.Count = static_cast<uint32_t>(n);
     this->Head += n;
@@ -604,11 +629,40 @@ public:
 private:
   struct Entry
   {
-    Key K;
+    typename Key::Face F;
     uint64_t Start = 0; // the first fragment's position in the ring, counted from the start
     uint32_t Count = 0;
+    uint32_t Common = 0;  // the key's Common, in Commons
+    uint32_t HashLow = 0; // the low 32 bits of the key's hash (its home slot)
     bool Indexed = false;
   };
+  /// The keys' Common parts, each once (a band's faces have one or two), at most MaxCommons:
+  /// one more forgets every face. The last found is tried first.
+  static constexpr size_t MaxCommons = 64;
+  static constexpr uint32_t NoCommon = ~uint32_t(0);
+  std::vector<typename Key::Common> Commons;
+  mutable uint32_t LastCommon = 0;
+  /// The place of key.C in Commons, or NoCommon; with add, added where missing.
+  uint32_t CommonOf(const Key& key, bool add = false)
+  {
+    const uint32_t c = static_cast<const FaceStore*>(this)->CommonOf(key);
+    if (c != NoCommon || !add)
+      return c;
+    if (this->Commons.size() >= MaxCommons)
+      this->Reset();
+    this->Commons.push_back(key.C);
+    return this->LastCommon = static_cast<uint32_t>(this->Commons.size() - 1);
+  }
+  uint32_t CommonOf(const Key& key) const
+  {
+    const size_t n = this->Commons.size();
+    if (this->LastCommon < n && this->Commons[this->LastCommon] == key.C)
+      return this->LastCommon;
+    for (size_t c = 0; c < n; ++c)
+      if (this->Commons[c] == key.C)
+        return this->LastCommon = static_cast<uint32_t>(c);
+    return NoCommon;
+  }
   /// An index slot: the low 32 bits of its face's hash (which hold its home slot: the index
   /// has at most 2^32 slots) above the face's entry, so that probing past other faces and
   /// finding none reads the index alone, not their entries (on a 128^3 grid the entries of
@@ -616,10 +670,10 @@ private:
   static uint64_t Slot(uint64_t hash, long e) { return (hash << 32) | static_cast<uint32_t>(e); }
   static long SlotEntry(uint64_t slot) { return static_cast<long>(slot & 0xffffffffu); }
   static constexpr uint64_t EmptySlot = ~uint64_t(0);
-  /// The indexed face of key, intact or not, or -1.
-  long Lookup(const Key& key) const
+  /// The indexed face of key, intact or not, or -1 (common: CommonOf(key)).
+  long Lookup(const Key& key, uint32_t common) const
   {
-    if (this->Index.empty())
+    if (this->Index.empty() || common == NoCommon)
       return -1;
     const size_t mask = this->Index.size() - 1;
     const uint64_t tag = key.Hash << 32;
@@ -632,7 +686,7 @@ private:
         continue;
       const long e = SlotEntry(s);
       const Entry& entry = this->Entries[static_cast<size_t>(e)];
-      if (entry.K.Hash == key.Hash && entry.K == key)
+      if (entry.Common == common && entry.F == key.F)
         return e;
     }
   }
@@ -649,7 +703,7 @@ private:
       return;
     entry.Indexed = false;
     const size_t mask = this->Index.size() - 1;
-    size_t slot = entry.K.Hash & mask;
+    size_t slot = entry.HashLow & mask;
     while (SlotEntry(this->Index[slot]) != e)
       slot = (slot + 1) & mask;
     for (size_t next = (slot + 1) & mask;; next = (next + 1) & mask)

@@ -17,7 +17,8 @@
 //   (parallel view) composites to the closed form of its path length (the faces' depth term);
 // - a face shared by two cells is computed once (the second takes the first's fragments), with
 //   the image the same bit for bit, also when the store of kept faces overflows, and not given
-//   back under another transfer function;
+//   back under another transfer function, another frame or context (the store keeps a key's
+//   common part once, and forgets its faces beyond the contexts it holds);
 // - the screen box of a cell's world box holds that of its control points, no nearer;
 // - deferred mode (visibility cycles) gives the direct image bit for bit on cells already in
 //   order, also when its fragment store overflows and composites in batches;
@@ -766,6 +767,61 @@ void TestSharedFacesStore(int scheme)
   BV_CHECK(store.Find(key(300)) < 0, "store %d: a face larger than the store was kept", scheme);
 }
 
+// A store keeps the keys' common part (frame serial, context) once for its faces: a face id
+// kept under one context is not found under another (rectangle, near-plane state, frame), both
+// are kept side by side, and more contexts than the store holds forget the older faces only.
+void TestSharedFacesCommons()
+{
+  bv::Frame frame;
+  frame.Setup(64, 64, glm::dmat4(1.0), glm::dmat4(1.0));
+  auto key = [&](int64_t id, int rect, bool inFront)
+  {
+    bv::SharedFaceIds::Key k;
+    k.Set(id, inFront, 256, 1.0, 0.f, 1.0, bv::PixelRect{ 0, rect, 64, 64 }, frame);
+    return k;
+  };
+  bv::SharedFaceIds store;
+  auto keep = [&](const bv::SharedFaceIds::Key& k, int fragments)
+  {
+    std::vector<bv::SharedFaceIds::Fragment>& f = store.Begin();
+    for (int i = 0; i < fragments; ++i)
+      f.push_back(bv::SharedFaceIds::Fragment{ static_cast<int>(k.F), i, 0.f, 0.f });
+    store.Keep(k);
+  };
+  auto count = [&](const bv::SharedFaceIds::Key& k)
+  {
+    const long e = store.Find(k);
+    return e < 0 ? -1 : static_cast<int>(store.Count(e));
+  };
+  keep(key(5, 0, true), 2);
+  int wrong = count(key(5, 0, true)) != 2;
+  wrong += count(key(5, 1, true)) != -1;  // another rectangle
+  wrong += count(key(5, 0, false)) != -1; // behind the near plane
+  keep(key(5, 1, true), 3);
+  keep(key(6, 0, false), 4);
+  wrong += count(key(5, 0, true)) != 2 || count(key(5, 1, true)) != 3 ||
+    count(key(6, 0, false)) != 4 || count(key(6, 0, true)) != -1;
+  BV_CHECK(wrong == 0, "%d faces wrong under two contexts", wrong);
+  const bv::SharedFaceIds::Key old = key(5, 0, true);
+  frame.Setup(64, 64, glm::dmat4(1.0), glm::dmat4(1.0)); // a new frame: another serial
+  BV_CHECK(count(key(5, 0, true)) == -1, "a face found in the frame after its own");
+  BV_CHECK(count(old) == 2, "a face lost when a key of another frame was looked up");
+  // 100 contexts: the faces kept under the last ones are found, none wrongly.
+  for (int r = 0; r < 100; ++r)
+    keep(key(1000 + r, 2 + r, r % 2 == 0), 1 + r % 3);
+  int found = 0;
+  wrong = 0;
+  for (int r = 0; r < 100; ++r)
+  {
+    const int n = count(key(1000 + r, 2 + r, r % 2 == 0));
+    found += n > 0;
+    wrong += n > 0 && n != 1 + r % 3;
+    wrong += count(key(1000 + r, 300 + r, r % 2 == 0)) != -1;
+  }
+  BV_CHECK(wrong == 0 && found > 0 && count(key(1099, 101, false)) == 1 && found < 100,
+    "%d faces wrong, %d found after 100 contexts", wrong, found);
+}
+
 // TransferFunctionTable::Transparent: where true, every lookup in the interval composites
 // nothing; it is true wherever the interval keeps one entry clear of the visible ones.
 void TestTransparent()
@@ -980,6 +1036,7 @@ int main()
   TestBoxBounds();
   TestSharedFacesStore(0);
   TestSharedFacesStore(1);
+  TestSharedFacesCommons();
   TestSharedFaces();
   TestSharedFacesAcrossFrames();
   TestSharedFacesNewTable();
