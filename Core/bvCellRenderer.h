@@ -590,7 +590,7 @@ public:
       this->Ring.reserve(std::min(cap, size_t(1) << 18));
       this->Entries.reserve(std::min(faces, size_t(1) << 16));
     }
-    const uint32_t common = this->CommonOf(key, true);
+    const uint32_t common = this->AddCommon(key);
     const long old = this->Lookup(key, common);
     if (old >= 0)
     {
@@ -642,17 +642,18 @@ private:
   static constexpr uint32_t NoCommon = ~uint32_t(0);
   std::vector<typename Key::Common> Commons;
   mutable uint32_t LastCommon = 0;
-  /// The place of key.C in Commons, or NoCommon; with add, added where missing.
-  uint32_t CommonOf(const Key& key, bool add = false)
+  /// The place of key.C in Commons, added where missing.
+  uint32_t AddCommon(const Key& key)
   {
-    const uint32_t c = static_cast<const FaceStore*>(this)->CommonOf(key);
-    if (c != NoCommon || !add)
+    const uint32_t c = this->CommonOf(key);
+    if (c != NoCommon)
       return c;
     if (this->Commons.size() >= MaxCommons)
       this->Reset();
     this->Commons.push_back(key.C);
     return this->LastCommon = static_cast<uint32_t>(this->Commons.size() - 1);
   }
+  /// The place of key.C in Commons, or NoCommon.
   uint32_t CommonOf(const Key& key) const
   {
     const size_t n = this->Commons.size();

@@ -1742,7 +1742,8 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
           in.Workers[static_cast<size_t>(t)]->LastFrame = in.Frames;
         // With two threads or more, all but one composite while this thread makes the order
         // (then the last starts): the threads asked for, no more, and the serial order (about
-        // 6% of the 128^3 frame on two) is hidden behind the compositing.
+        // 3% of the 128^3 frame on two) is mostly hidden behind the compositing. A worker that
+        // gets two progress steps ahead waits for this thread's progress loop (after the order).
         const int early = streamed ? workers - 1 : workers;
         t2 = vtkTimerLog::GetUniversalTime();
         for (int t = 0; t < early; ++t)
