@@ -162,18 +162,28 @@ inline void CellControlPoints(const double* window, const uint8_t* valid, int nc
       double* o2 = o1 + 4 * stride;
       double* o3 = o2 + 4 * stride;
       // SegmentBezier's central case on the four channels at once, without a branch (the
-      // compiler pairs them in vector registers); the limited data channel again after.
+      // compiler pairs them in vector registers); the limited data channel again after. The
+      // points are read before anything is written: the compiler cannot tell the output from
+      // the input, and read between the stores it kept part of this scalar.
       constexpr double Third = 1.0 / 3.0;
+      double a[4], b[4], c[4], d[4];
       for (int ch = 0; ch < 4; ++ch)
       {
-        o0[ch] = p1[ch];
-        o1[ch] = p1[ch] + half * (p2[ch] - p0[ch]) * Third;
-        o2[ch] = p2[ch] - half * (p3[ch] - p1[ch]) * Third;
-        o3[ch] = p2[ch];
+        a[ch] = p0[ch];
+        b[ch] = p1[ch];
+        c[ch] = p2[ch];
+        d[ch] = p3[ch];
+      }
+      for (int ch = 0; ch < 4; ++ch)
+      {
+        o0[ch] = b[ch];
+        o1[ch] = b[ch] + half * (c[ch] - a[ch]) * Third;
+        o2[ch] = c[ch] - half * (d[ch] - b[ch]) * Third;
+        o3[ch] = c[ch];
       }
       if (limit3)
       {
-        const double v[4] = { p0[3], p1[3], p2[3], p3[3] };
+        const double v[4] = { a[3], b[3], c[3], d[3] };
         double r[4];
         SegmentBezier(v, true, true, beta, true, r);
         o1[3] = r[1];
