@@ -456,7 +456,6 @@ struct FaceNetKey
     std::memcpy(&c, &this->F.Corners[0][0], sizeof(c));
     this->Hash = this->F.NetHash ^ (c * 0xc4ceb9fe1a85ec53ull);
   }
-  bool operator==(const FaceNetKey& o) const { return this->F == o.F && this->C == o.C; }
 };
 
 /**
@@ -494,7 +493,6 @@ struct FaceIdKey
     const uint64_t h = (u >> 16) * 0x9e3779b97f4a7c15ull;
     this->Hash = u + (h ^ (h >> 32));
   }
-  bool operator==(const FaceIdKey& o) const { return this->F == o.F && this->C == o.C; }
 };
 
 /**
