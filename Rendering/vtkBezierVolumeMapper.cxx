@@ -181,6 +181,14 @@ struct vtkBezierVolumeBlock
                             : static_cast<int64_t>(this->Neighbours[6 * c + f]);
   }
 
+  /// The position of node (i, j, k) of structured input.
+  glm::dvec3 NodePoint(int i, int j, int k) const
+  {
+    double x[3];
+    this->Nodes.NodePosition(i, j, k, x);
+    return glm::dvec3(x[0], x[1], x[2]);
+  }
+
   /// The 8 corners (VTK hexahedron order) of local cell c.
   void Corners(vtkIdType c, glm::dvec3 corner[8]) const
   {
@@ -195,9 +203,7 @@ struct vtkBezierVolumeBlock
         const int i = ci + ((v == 1 || v == 2 || v == 5 || v == 6) ? 1 : 0);
         const int j = cj + ((v == 2 || v == 3 || v == 6 || v == 7) ? 1 : 0);
         const int k = ck + (v >= 4 ? 1 : 0);
-        double x[3];
-        this->Nodes.NodePosition(i, j, k, x);
-        corner[v] = glm::dvec3(x[0], x[1], x[2]);
+        corner[v] = this->NodePoint(i, j, k);
       }
       return;
     }
@@ -1001,12 +1007,7 @@ void vtkBezierVolumeMapper::vtkInternals::FaceOrder(const bv::ViewPoint& view)
       // touch the cells on its two sides only, so planes two apart write disjoint masks); the
       // masks are the serial StructuredFaceOrder's (or-ed bits).
       const int* dims = b.Nodes.GetDimensions();
-      auto point = [&b](int i, int j, int k)
-      {
-        double x[3];
-        b.Nodes.NodePosition(i, j, k, x);
-        return glm::dvec3(x[0], x[1], x[2]);
-      };
+      auto point = [&b](int i, int j, int k) { return b.NodePoint(i, j, k); };
       uint8_t* front = this->Front.data() + b.Offset;
       uint8_t* behind = this->Behind.data() + b.Offset;
       for (int axis = 0; axis < 3; ++axis)
