@@ -1,8 +1,8 @@
 """Image error of every mode of vtkBezierVolumeMapper and of VTK's paths against the reference
 renderer (pvpython).
 
-    pvpython Testing/Accuracy/accuracy.py [--scenes torus warped16 bluntfin comb]
-        [--size 512] [--steps 0.5 1 2] [--no-perlayer] [--timeout 1800]
+    pvpython Testing/Accuracy/accuracy.py [--scenes torus warped16 bluntfin comb post]
+        [--size 512] [--steps 0.25 0.5 1 2] [--no-perlayer] [--timeout 1800]
         [--out-dir accuracy-results] [--data-dir ../shared/data] [--reuse-references]
 
 Per scene (Testing/Benchmark/bv_contenders.py: grid, hue ramp, camera) every image is rendered
@@ -115,9 +115,10 @@ def compare(image, reference, error_map):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--scenes", nargs="+", default=["torus", "warped16", "bluntfin", "comb"])
+    parser.add_argument("--scenes", nargs="+",
+                        default=["torus", "warped16", "bluntfin", "comb", "post"])
     parser.add_argument("--size", type=int, default=512)
-    parser.add_argument("--steps", nargs="+", type=float, default=[0.5, 1.0, 2.0])
+    parser.add_argument("--steps", nargs="+", type=float, default=[0.25, 0.5, 1.0, 2.0])
     parser.add_argument("--no-perlayer", action="store_true")
     parser.add_argument("--timeout", type=float, default=1800)
     parser.add_argument("--out-dir", default="accuracy-results")

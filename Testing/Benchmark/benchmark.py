@@ -15,7 +15,9 @@ of its last steady frame). Writes results.json, results.md
 
 The ratios to projected tetrahedra are also measured in one process with the frames in turn
 (--interleaved-rounds rounds, each turning every camera by 1 degree and rendering this mapper
-Tricubic, Trilinear and projected tetrahedra, the order rotating from round to round): the
+Tricubic, Trilinear, at the coarser Step Scales named among the contenders
+("bezier-tricubic-step0.25": bv_contenders.COARSE), and projected tetrahedra, the order
+rotating from round to round): the
 separate runs above are minutes apart, and this machine's speed drifts by more than the
 margins the goals are judged by.
 
@@ -36,7 +38,9 @@ ROOT = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, HERE)
 import bv_contenders  # noqa: E402
 
-CONTENDERS = bv_contenders.OURS + bv_contenders.VTK_PATHS
+CONTENDERS = bv_contenders.OURS + bv_contenders.COARSE + bv_contenders.VTK_PATHS
+# This mapper's contenders in the one-process ratio rounds, where named.
+INTERLEAVED = ["bezier-tricubic", "bezier-trilinear"] + bv_contenders.COARSE
 DEFAULT_CONTENDERS = CONTENDERS
 
 
@@ -116,17 +120,18 @@ def worker(scene, contender, size, data_dir, transparent_below=0.0):
     return result
 
 
-def worker_interleaved(scene, size, data_dir, rounds, transparent_below=0.0):
-    """Steady frames of this mapper (Tricubic, Trilinear) and of projected tetrahedra on the
-    same scene in one process, frame by frame in turn: per contender the frame times, and per
-    round this mapper's frame over projected tetrahedra's (their medians are the ratios)."""
+def worker_interleaved(scene, size, data_dir, rounds, transparent_below=0.0, contenders=None):
+    """Steady frames of this mapper (Tricubic, Trilinear and the coarser Step Scales among
+    contenders) and of projected tetrahedra on the same scene in one process, frame by frame in
+    turn: per contender the frame times, and per round this mapper's frame over projected
+    tetrahedra's (their medians are the ratios)."""
     import bv_contenders as bc
 
     grid = bc.load_grid(scene, data_dir)
     if isinstance(grid, str):
         return {"skipped": grid}
     prop = bc.make_property(grid, transparent_below)
-    names = ["bezier-tricubic", "bezier-trilinear", "projected-tetra"]
+    names = [c for c in INTERLEAVED if c in (contenders or INTERLEAVED[:2])] + ["projected-tetra"]
     views = []
     for name in names:
         win, ren = bc.make_window(size)
@@ -141,7 +146,7 @@ def worker_interleaved(scene, size, data_dir, rounds, transparent_below=0.0):
             name, win, cam, _ = views[(i + r) % len(views)]
             times[name].append(turned_frame(win, cam))
     result = {"rounds": rounds, "times": times}
-    for name in names[:2]:
+    for name in names[:-1]:
         result[name + "_ratio"] = statistics.median(
             a / b for a, b in zip(times[name], times["projected-tetra"]))
     return result
@@ -168,7 +173,8 @@ def main():
     if args.worker:
         if args.worker[1] == "interleaved":
             res = worker_interleaved(args.worker[0], args.size, args.data_dir,
-                                     args.interleaved_rounds, args.transparent_below)
+                                     args.interleaved_rounds, args.transparent_below,
+                                     args.contenders)
         else:
             res = worker(args.worker[0], args.worker[1], args.size, args.data_dir,
                          args.transparent_below)
@@ -193,7 +199,8 @@ def main():
                 __file__, ["--worker", scene, "interleaved", "--size", str(args.size),
                            "--data-dir", args.data_dir,
                            "--interleaved-rounds", str(args.interleaved_rounds),
-                           "--transparent-below", str(args.transparent_below)],
+                           "--transparent-below", str(args.transparent_below),
+                           "--contenders"] + args.contenders,
                 args.timeout * max(1, args.interleaved_rounds) / 2)
             interleaved[scene] = res
             print(scene, "interleaved", json.dumps(res), flush=True)
@@ -217,11 +224,14 @@ def fmt(v, unit=""):
     return "%.2f%s" % (v, unit) if isinstance(v, (int, float)) else str(v)
 
 
-# The accuracy script's image for each benchmark contender (the filter's cells render the
-# structured grid's image).
-ACCURACY_IMAGE = {"bezier-tricubic": "bezier-tricubic-physical-step1",
-                  "bezier-cells-tricubic": "bezier-tricubic-physical-step1",
-                  "bezier-trilinear": "bezier-trilinear-physical-step1"}
+def accuracy_image(contender):
+    """The accuracy script's image for a benchmark contender: this mapper's at its Step Scale
+    (the filter's cells render the structured grid's image), VTK's paths under their names."""
+    base, step = bv_contenders.split_step(contender)
+    if base not in bv_contenders.OURS:
+        return contender
+    interp = "trilinear" if base == "bezier-trilinear" else "tricubic"
+    return "bezier-%s-physical-step%g" % (interp, 1.0 if step is None else step)
 
 
 def table(results, meta, accuracy=None, interleaved=None):
@@ -240,7 +250,7 @@ def table(results, meta, accuracy=None, interleaved=None):
                 lines.append("| %s | %s | – | – | – | – | %s |" % (
                     scene, contender, r.get("failed", r.get("skipped"))))
                 continue
-            acc = accuracy.get(scene, {}).get(ACCURACY_IMAGE.get(contender, contender), {})
+            acc = accuracy.get(scene, {}).get(accuracy_image(contender), {})
             psnr = "%.1f" % acc["psnr"] if "psnr" in acc else "–"
             note = ""
             if "threads_1_s" in r:
@@ -265,7 +275,7 @@ def table(results, meta, accuracy=None, interleaved=None):
         if "steady_s" not in pt:
             continue
         parts = []
-        for c in ("bezier-tricubic", "bezier-trilinear"):
+        for c in INTERLEAVED:
             r = row.get(c, {})
             if "steady_s" in r:
                 parts.append("%s steady %.2f, first %.2f" % (c, r["steady_s"] / pt["steady_s"],
@@ -278,11 +288,10 @@ def table(results, meta, accuracy=None, interleaved=None):
                   "the median frames, s):", ""]
         for scene, r in rows:
             med = {c: statistics.median(t) for c, t in r["times"].items()}
-            lines.append("- %s, %d rounds: bezier-tricubic %.2f, bezier-trilinear %.2f (%.3f / "
-                         "%.3f / %.3f)" % (
-                             scene, r["rounds"], r["bezier-tricubic_ratio"],
-                             r["bezier-trilinear_ratio"], med["bezier-tricubic"],
-                             med["bezier-trilinear"], med["projected-tetra"]))
+            ours = [c for c in r["times"] if c != "projected-tetra"]
+            lines.append("- %s, %d rounds: %s (%s)" % (
+                scene, r["rounds"], ", ".join("%s %.2f" % (c, r[c + "_ratio"]) for c in ours),
+                " / ".join("%.3f" % med[c] for c in ours + ["projected-tetra"])))
     for scene, r in interleaved.items():
         if "times" not in r:
             lines.append("- %s, in one process: %s" % (scene, r.get("failed", r.get("skipped"))))

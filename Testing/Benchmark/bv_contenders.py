@@ -32,7 +32,22 @@ SYNTHETIC = {
 }
 SCENES = list(PLOT3D) + list(SYNTHETIC)
 OURS = ["bezier-tricubic", "bezier-trilinear", "bezier-cells-tricubic"]
+# This mapper at a coarser Step Scale than its default 1 ("<contender>-step<scale>"): the speed
+# it buys, at the accuracy Testing/Accuracy measures for the same Step Scale.
+COARSE = ["bezier-tricubic-step0.5", "bezier-tricubic-step0.25", "bezier-trilinear-step0.25"]
 VTK_PATHS = ["projected-tetra", "zsweep", "raycast", "resample-gpu"]
+
+
+def split_step(contender):
+    """(contender, step scale): "bezier-tricubic-step0.25" is bezier-tricubic at Step Scale
+    0.25; any other name is itself at no particular Step Scale (None)."""
+    base, sep, step = contender.rpartition("-step")
+    if sep and base in OURS:
+        try:
+            return base, float(step)
+        except ValueError:
+            pass
+    return contender, None
 
 
 def load_grid(scene, data_dir):
@@ -97,7 +112,8 @@ def make_property(grid, transparent_below=0.0):
 
 def make_mapper(contender, grid, step_scale=1.0, opacity="physical", reference=False):
     """(mapper, ours): the contender's volume mapper on grid; ours is the vtkBezierVolumeMapper
-    or None. Preprocessing (tetrahedralization, resampling) runs here."""
+    or None. Preprocessing (tetrahedralization, resampling) runs here. A contender named with
+    its Step Scale (split_step) takes that one instead of step_scale."""
     import bezier_volume  # noqa: F401
     from bezier_volume import vtkBezierVolumeMapper, vtkStructuredGridToBezierHexahedra
     import vtkmodules.vtkRenderingOpenGL2  # noqa: F401
@@ -108,6 +124,9 @@ def make_mapper(contender, grid, step_scale=1.0, opacity="physical", reference=F
                                                vtkProjectedTetrahedraMapper,
                                                vtkUnstructuredGridVolumeRayCastMapper,
                                                vtkUnstructuredGridVolumeZSweepMapper)
+    contender, step = split_step(contender)
+    if step is not None:
+        step_scale = step
     if contender in OURS:
         ours = vtkBezierVolumeMapper()
         if contender == "bezier-cells-tricubic":
