@@ -130,6 +130,12 @@ if (BEZIERVOLUME_BUILD_PLUGIN AND BEZIERVOLUME_PVPYTHON)
     --plugin "$<TARGET_FILE:BezierVolume>" --output "${_bv_temp}/main_job.png")
 endif ()
 
+# The benchmark script (Testing/Benchmark) end to end, shrunk to a small built-in grid.
+if (BEZIERVOLUME_WRAP_PYTHON AND BEZIERVOLUME_PVPYTHON)
+  bezier_volume_test(BezierVolume-pvpython-Benchmark
+    ${BEZIERVOLUME_PVPYTHON} "${_bv_test_dir}/TestBenchmark.py")
+endif ()
+
 if (BEZIERVOLUME_WRAP_PYTHON AND BEZIERVOLUME_SYSTEM_PYTHON)
   bezier_volume_test(BezierVolume-python3-Import
     ${BEZIERVOLUME_SYSTEM_PYTHON} -c
