@@ -280,6 +280,45 @@ void GatherWindow(const uint8_t* nodeValid, vtkIdType first, vtkIdType sj, vtkId
 }
 
 //------------------------------------------------------------------------------
+void vtkBezierVolumeGridNodes::CellCorners(int ci, int cj, int ck, double out[32]) const
+{
+  const vtkIdType sj = this->Dimensions[0],
+                  sk = static_cast<vtkIdType>(this->Dimensions[0]) * this->Dimensions[1];
+  const vtkIdType first = this->NodeId(ci, cj, ck);
+  const vtkIdType ids[8] = { first, first + 1, first + sj, first + sj + 1, first + sk,
+    first + sk + 1, first + sk + sj, first + sk + sj + 1 };
+  const Source& xyz = this->Coordinates;
+  const Source& sc = this->Scalars;
+  if (this->Referenced && (xyz.F || xyz.D) && (sc.F || sc.D) && this->Component >= 0 &&
+    this->Component < sc.Components)
+  {
+    const int cs = xyz.Components, ss = sc.Components, comp = this->Component;
+    auto read = [&](const auto* coordinates, const auto* scalars)
+    {
+      for (int n = 0; n < 8; ++n)
+      {
+        const auto* x = coordinates + ids[n] * cs;
+        out[4 * n] = static_cast<double>(x[0]);
+        out[4 * n + 1] = static_cast<double>(x[1]);
+        out[4 * n + 2] = static_cast<double>(x[2]);
+        out[4 * n + 3] = static_cast<double>(scalars[ids[n] * ss + comp]);
+      }
+    };
+    if (xyz.F && sc.F)
+      read(xyz.F, sc.F);
+    else if (xyz.F)
+      read(xyz.F, sc.D);
+    else if (sc.F)
+      read(xyz.D, sc.F);
+    else
+      read(xyz.D, sc.D);
+    return;
+  }
+  for (int n = 0; n < 8; ++n)
+    for (int ch = 0; ch < 4; ++ch)
+      out[4 * n + ch] = this->Value(ids[n], ch);
+}
+
 bool vtkBezierVolumeGridNodes::CellControlPoints(int ci, int cj, int ck, double beta,
   const uint8_t* limitChannel, double* out, std::vector<double>& scratch) const
 {

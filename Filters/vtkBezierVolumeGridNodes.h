@@ -111,6 +111,11 @@ public:
   bool CellControlPoints(int ci, int cj, int ck, double beta, const uint8_t* limitChannel,
     double* out, std::vector<double>& scratch) const;
 
+  /// Channels 0-3 of the 8 corners of cell (ci, cj, ck), corner (i, j, k) at out[4 (i + 2 j +
+  /// 4 k)]: the values of NodeValue, the node ids worked out once and referenced float or
+  /// double arrays read directly.
+  void CellCorners(int ci, int cj, int ck, double out[32]) const;
+
 private:
   // Typed read access to one array (float and double without virtual calls).
   struct Source

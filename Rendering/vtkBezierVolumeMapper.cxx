@@ -234,14 +234,7 @@ struct vtkBezierVolumeBlock
       if (trilinear)
       {
         double corners[8 * 4];
-        for (int k = 0; k < 2; ++k)
-          for (int j = 0; j < 2; ++j)
-            for (int i = 0; i < 2; ++i)
-            {
-              for (int ch = 0; ch < 4; ++ch)
-                corners[4 * (i + 2 * j + 4 * k) + ch] =
-                  this->Nodes.NodeValue(ci + i, cj + j, ck + k, ch);
-            }
+        this->Nodes.CellCorners(ci, cj, ck, corners);
         bv::TrilinearToCubic(corners, 4, out);
         return true;
       }

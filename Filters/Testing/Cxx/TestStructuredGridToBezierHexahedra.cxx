@@ -512,7 +512,8 @@ namespace
 // The mapper's lean nodes (InitializeReferences: read from the grid's arrays, directly where
 // they are float or double) give the control points of the copied nodes (Initialize) bit for
 // bit: float and double points, float, double, multi-component (one component or the
-// magnitude) and integer scalars, a blanked node.
+// magnitude) and integer scalars, a blanked node. Both give NodeValue's values as the trilinear
+// path's cell corners (CellCorners).
 void TestReferencedNodes()
 {
   const int d[3] = { 7, 6, 5 };
@@ -560,7 +561,7 @@ void TestReferencedNodes()
               lean.InitializeReferences(grid, scalars, component, nullptr),
             "nodes initialised");
           std::vector<double> a(64 * 4), b(64 * 4), scratch;
-          int cells = 0, mismatches = 0;
+          int cells = 0, mismatches = 0, cornerMismatches = 0;
           for (int ck = 0; ck + 1 < d[2]; ++ck)
             for (int cj = 0; cj + 1 < d[1]; ++cj)
               for (int ci = 0; ci + 1 < d[0]; ++ci)
@@ -573,10 +574,22 @@ void TestReferencedNodes()
                 cells += va ? 1 : 0;
                 if (va != vb || (va && a != b))
                   ++mismatches;
+                // The trilinear path's corners: NodeValue's values, in both variants.
+                for (const vtkBezierVolumeGridNodes* nodes : { &copied, &lean })
+                {
+                  double corners[32];
+                  nodes->CellCorners(ci, cj, ck, corners);
+                  for (int c = 0; c < 8; ++c)
+                    for (int ch = 0; ch < 4; ++ch)
+                      if (corners[4 * c + ch] !=
+                        nodes->NodeValue(ci + (c & 1), cj + ((c >> 1) & 1), ck + (c >> 2), ch))
+                        ++cornerMismatches;
+                }
               }
           CHECK(mismatches == 0,
             mismatches << " cells differ (points " << pointType << ", scalars " << scalarType
                        << " x " << components << ", component " << component << ")");
+          CHECK(cornerMismatches == 0, cornerMismatches << " corner values differ from NodeValue");
           CHECK(cells > 0 && cells < (d[0] - 1) * (d[1] - 1) * (d[2] - 1),
             "the blanked node invalidates some cells, not all: " << cells);
         }
