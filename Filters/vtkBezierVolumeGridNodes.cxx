@@ -280,6 +280,24 @@ void GatherWindow(const uint8_t* nodeValid, vtkIdType first, vtkIdType sj, vtkId
 }
 
 //------------------------------------------------------------------------------
+namespace
+{
+/// f(coordinates, scalars) with the typed pointer set of each pair (float or double).
+template <typename Function>
+void WithTypedArrays(
+  const float* xf, const double* xd, const float* sf, const double* sd, Function&& f)
+{
+  if (xf && sf)
+    f(xf, sf);
+  else if (xf)
+    f(xf, sd);
+  else if (sf)
+    f(xd, sf);
+  else
+    f(xd, sd);
+}
+}
+
 void vtkBezierVolumeGridNodes::CellCorners(int ci, int cj, int ck, double out[32]) const
 {
   const vtkIdType sj = this->Dimensions[0],
@@ -304,14 +322,7 @@ void vtkBezierVolumeGridNodes::CellCorners(int ci, int cj, int ck, double out[32
         out[4 * n + 3] = static_cast<double>(scalars[ids[n] * ss + comp]);
       }
     };
-    if (xyz.F && sc.F)
-      read(xyz.F, sc.F);
-    else if (xyz.F)
-      read(xyz.F, sc.D);
-    else if (sc.F)
-      read(xyz.D, sc.F);
-    else
-      read(xyz.D, sc.D);
+    WithTypedArrays(xyz.F, xyz.D, sc.F, sc.D, read);
     return;
   }
   for (int n = 0; n < 8; ++n)
@@ -361,14 +372,7 @@ bool vtkBezierVolumeGridNodes::CellControlPoints(int ci, int cj, int ck, double 
             node[3] = static_cast<double>(scalars[p * ss + comp]);
           });
       };
-      if (xyz.F && sc.F)
-        gather(xyz.F, sc.F);
-      else if (xyz.F)
-        gather(xyz.F, sc.D);
-      else if (sc.F)
-        gather(xyz.D, sc.F);
-      else
-        gather(xyz.D, sc.D);
+      WithTypedArrays(xyz.F, xyz.D, sc.F, sc.D, gather);
     }
     else
       GatherWindow(nodeValid, first, sj, sk, nc, scratch.data(), valid,
