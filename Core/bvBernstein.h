@@ -244,8 +244,45 @@ inline void ElevateSolidToCubic(const double* src, const int degree[3], int nc, 
  */
 inline void TrilinearToCubic(const double* corners, int nc, double* out)
 {
-  const int deg[3] = { 1, 1, 1 };
-  ElevateSolidToCubic(corners, deg, nc, out);
+  if (nc != 4)
+  {
+    const int deg[3] = { 1, 1, 1 };
+    ElevateSolidToCubic(corners, deg, nc, out);
+    return;
+  }
+  // Four channels (the mapper's x, y, z, data): ElevateSolidToCubic's three passes with their
+  // degree and channel count known, all channels at once (the same operations on the same
+  // values, so the same bits; the general passes cost a 128^3 trilinear frame 6%).
+  constexpr double Third = 1.0 / 3.0;
+  auto elevate = [](const double* p0, const double* p1, double* r, int stride)
+  {
+    for (int ch = 0; ch < 4; ++ch)
+    {
+      r[ch] = p0[ch];
+      r[stride + ch] = (2.0 * p0[ch] + p1[ch]) * Third;
+      r[2 * stride + ch] = (p0[ch] + 2.0 * p1[ch]) * Third;
+      r[3 * stride + ch] = p1[ch];
+    }
+  };
+  double t1[4 * 2 * 2 * 4], t2[4 * 4 * 2 * 4]; // (a + 4 b + 8 c), (a + 4 b + 16 c) x 4 channels
+  for (int c = 0; c < 2; ++c)
+    for (int b = 0; b < 2; ++b)
+    {
+      const double* p0 = corners + 4 * (2 * b + 4 * c);
+      elevate(p0, p0 + 4, t1 + 4 * (4 * b + 8 * c), 4);
+    }
+  for (int c = 0; c < 2; ++c)
+    for (int a = 0; a < 4; ++a)
+    {
+      const double* p0 = t1 + 4 * (a + 8 * c);
+      elevate(p0, p0 + 16, t2 + 4 * (a + 16 * c), 16);
+    }
+  for (int b = 0; b < 4; ++b)
+    for (int a = 0; a < 4; ++a)
+    {
+      const double* p0 = t2 + 4 * (a + 4 * b);
+      elevate(p0, p0 + 64, out + 4 * (a + 4 * b), 64);
+    }
 }
 
 } // namespace bv

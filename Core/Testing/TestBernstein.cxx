@@ -104,6 +104,17 @@ void TestTrilinearElevation()
       BV_CHECK_NEAR(o[ch], e, 1e-14, "trilinear");
     }
   }
+  // Four channels take an unrolled path: the general elevation's values bit for bit.
+  {
+    double c4[8 * 4];
+    for (auto& c : c4)
+      c = bvtest::Uniform(-3, 3);
+    std::vector<double> fast(64 * 4), general(64 * 4);
+    bv::TrilinearToCubic(c4, 4, fast.data());
+    const int ones[3] = { 1, 1, 1 };
+    bv::ElevateSolidToCubic(c4, ones, 4, general.data());
+    BV_CHECK(fast == general, "four-channel trilinear elevation = the general one, bit for bit");
+  }
   // Mixed degrees (2, 1, 3) elevate exactly too: compare with direct Bernstein evaluation.
   const int deg[3] = { 2, 1, 3 };
   std::vector<double> src(3 * 2 * 4);
