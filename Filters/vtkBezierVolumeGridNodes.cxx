@@ -280,22 +280,36 @@ void GatherWindow(const uint8_t* nodeValid, vtkIdType first, vtkIdType sj, vtkId
 }
 
 //------------------------------------------------------------------------------
-namespace
-{
-/// f(coordinates, scalars) with the typed pointer set of each pair (float or double).
 template <typename Function>
-void WithTypedArrays(
-  const float* xf, const double* xd, const float* sf, const double* sd, Function&& f)
+bool vtkBezierVolumeGridNodes::WithDirectNodes(Function&& f) const
 {
-  if (xf && sf)
-    f(xf, sf);
-  else if (xf)
-    f(xf, sd);
-  else if (sf)
-    f(xd, sf);
+  const Source& xyz = this->Coordinates;
+  const Source& sc = this->Scalars;
+  if (!(this->Referenced && (xyz.F || xyz.D) && (sc.F || sc.D) && this->Component >= 0 &&
+        this->Component < sc.Components))
+    return false;
+  const int cs = xyz.Components, ss = sc.Components, comp = this->Component;
+  auto typed = [&](const auto* coordinates, const auto* scalars)
+  {
+    f(
+      [=](vtkIdType p, double* node)
+      {
+        const auto* x = coordinates + p * cs;
+        node[0] = static_cast<double>(x[0]);
+        node[1] = static_cast<double>(x[1]);
+        node[2] = static_cast<double>(x[2]);
+        node[3] = static_cast<double>(scalars[p * ss + comp]);
+      });
+  };
+  if (xyz.F && sc.F)
+    typed(xyz.F, sc.F);
+  else if (xyz.F)
+    typed(xyz.F, sc.D);
+  else if (sc.F)
+    typed(xyz.D, sc.F);
   else
-    f(xd, sd);
-}
+    typed(xyz.D, sc.D);
+  return true;
 }
 
 void vtkBezierVolumeGridNodes::CellCorners(int ci, int cj, int ck, double out[32]) const
@@ -305,26 +319,13 @@ void vtkBezierVolumeGridNodes::CellCorners(int ci, int cj, int ck, double out[32
   const vtkIdType first = this->NodeId(ci, cj, ck);
   const vtkIdType ids[8] = { first, first + 1, first + sj, first + sj + 1, first + sk,
     first + sk + 1, first + sk + sj, first + sk + sj + 1 };
-  const Source& xyz = this->Coordinates;
-  const Source& sc = this->Scalars;
-  if (this->Referenced && (xyz.F || xyz.D) && (sc.F || sc.D) && this->Component >= 0 &&
-    this->Component < sc.Components)
+  auto direct = [&](auto&& readNode)
   {
-    const int cs = xyz.Components, ss = sc.Components, comp = this->Component;
-    auto read = [&](const auto* coordinates, const auto* scalars)
-    {
-      for (int n = 0; n < 8; ++n)
-      {
-        const auto* x = coordinates + ids[n] * cs;
-        out[4 * n] = static_cast<double>(x[0]);
-        out[4 * n + 1] = static_cast<double>(x[1]);
-        out[4 * n + 2] = static_cast<double>(x[2]);
-        out[4 * n + 3] = static_cast<double>(scalars[ids[n] * ss + comp]);
-      }
-    };
-    WithTypedArrays(xyz.F, xyz.D, sc.F, sc.D, read);
+    for (int n = 0; n < 8; ++n)
+      readNode(ids[n], out + 4 * n);
+  };
+  if (this->WithDirectNodes(direct))
     return;
-  }
   for (int n = 0; n < 8; ++n)
     for (int ch = 0; ch < 4; ++ch)
       out[4 * n + ch] = this->Value(ids[n], ch);
@@ -351,30 +352,11 @@ bool vtkBezierVolumeGridNodes::CellControlPoints(int ci, int cj, int ck, double 
     uint8_t valid[64];
     // Referenced float or double arrays and one scalar component (the mapper's input): read
     // directly, without GatherNode's tests per node (a third of a small cell's control points).
-    const Source& xyz = this->Coordinates;
-    const Source& sc = this->Scalars;
     const uint8_t* nodeValid = this->NodeValid.data();
-    const bool direct = this->Referenced && (xyz.F || xyz.D) && (sc.F || sc.D) &&
-      this->Component >= 0 && this->Component < sc.Components;
-    if (direct)
-    {
-      const int cs = xyz.Components, ss = sc.Components, comp = this->Component;
-      auto gather = [&](const auto* coordinates, const auto* scalars)
-      {
-        // Four channels (referenced nodes always have them), a constant for the compiler.
-        GatherWindow(nodeValid, first, sj, sk, 4, scratch.data(), valid,
-          [=](vtkIdType p, double* node)
-          {
-            const auto* x = coordinates + p * cs;
-            node[0] = static_cast<double>(x[0]);
-            node[1] = static_cast<double>(x[1]);
-            node[2] = static_cast<double>(x[2]);
-            node[3] = static_cast<double>(scalars[p * ss + comp]);
-          });
-      };
-      WithTypedArrays(xyz.F, xyz.D, sc.F, sc.D, gather);
-    }
-    else
+    // Four channels (referenced nodes always have them), a constant for the compiler.
+    auto gather = [&](auto&& readNode)
+    { GatherWindow(nodeValid, first, sj, sk, 4, scratch.data(), valid, readNode); };
+    if (!this->WithDirectNodes(gather))
       GatherWindow(nodeValid, first, sj, sk, nc, scratch.data(), valid,
         [this](vtkIdType p, double* node) { this->GatherNode(p, node); });
     bv::CellControlPoints(scratch.data(), valid, nc, beta, limitChannel, out);

@@ -197,6 +197,12 @@ private:
   Source Coordinates, Scalars;
   int Component = 0;
 
+  /// Where the nodes are referenced float or double arrays with one scalar component (the
+  /// mapper's input): calls f(readNode), readNode(p, node) writing node p's x, y, z and scalar
+  /// read directly, and returns true; false (f not called) otherwise.
+  template <typename Function>
+  bool WithDirectNodes(Function&& f) const;
+
   vtkIdType NodeId(int i, int j, int k) const
   {
     return i +
