@@ -136,6 +136,19 @@ if (BEZIERVOLUME_WRAP_PYTHON AND BEZIERVOLUME_PVPYTHON)
     ${BEZIERVOLUME_PVPYTHON} "${_bv_test_dir}/TestBenchmark.py")
 endif ()
 
+# The profiling harness of Documentation/benchmark/profile-log.md (window-free frames of the
+# benchmark's scenes, for callgrind, perf and old-against-new timing), checked to render a
+# built-in grid and a PLOT3D dataset (skipped where ../shared/data is absent).
+add_executable(BezierVolumeProfile Benchmark/bvProfile.cxx)
+target_link_libraries(BezierVolumeProfile PRIVATE BezierVolume::Filters BezierVolume::Rendering
+  VTK::CommonCore VTK::CommonDataModel VTK::IOParallel VTK::RenderingCore VTK::RenderingVolume)
+target_compile_definitions(BezierVolumeProfile PRIVATE
+  "BEZIERVOLUME_DATA_DIR=\"${BEZIERVOLUME_DATA_DIR}\"")
+bezier_volume_test(BezierVolume-Profile-Warped
+  "$<TARGET_FILE:BezierVolumeProfile>" --scene warped8 --frames 2 --threads 2 --size 64 --check)
+bezier_volume_test(BezierVolume-Profile-BluntFin
+  "$<TARGET_FILE:BezierVolumeProfile>" --scene bluntfin --frames 2 --size 128 --check)
+
 if (BEZIERVOLUME_WRAP_PYTHON AND BEZIERVOLUME_SYSTEM_PYTHON)
   bezier_volume_test(BezierVolume-python3-Import
     ${BEZIERVOLUME_SYSTEM_PYTHON} -c

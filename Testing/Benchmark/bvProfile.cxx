@@ -1,0 +1,266 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * BezierVolumeProfile: the profiling harness of Documentation/benchmark/profile-log.md. Renders
+ * one of the benchmark's scenes (bv_contenders.py: a PLOT3D dataset or a built-in grid, the
+ * paper's hue ramp, a linear opacity ramp to 0.5, unit distance diagonal / 20, the camera from
+ * (-1, -0.6, 0.8) diagonals off the centre) through vtkBezierVolumeMapper::RenderImage, without
+ * a window, for a few frames, each after a 1 degree turn, and prints each frame's time and
+ * render statistics. Run it under callgrind or perf to profile the renderer alone, or old and
+ * new builds in turn to time a change (this VM's speed drifts by 10-40%).
+ *
+ *   BezierVolumeProfile [--scene bluntfin|comb|post|warpedN|torusN] [--frames N] [--threads T]
+ *     [--size PIXELS] [--trilinear] [--per-layer] [--reference] [--step-scale F]
+ *     [--data-dir DIR] [--out image.raw] [--check]
+ *
+ * --out writes the last frame's premultiplied float RGBA (rows bottom up); --check exits
+ * non-zero unless every frame rendered and composited segments. Exit code 125 when a PLOT3D
+ * dataset is not found (a test's skip).
+ */
+#include "vtkBezierVolumeMapper.h"
+#include "vtkBezierVolumeSource.h"
+
+#include <vtkCamera.h>
+#include <vtkColorTransferFunction.h>
+#include <vtkDataArray.h>
+#include <vtkFloatArray.h>
+#include <vtkMatrix4x4.h>
+#include <vtkMultiBlockDataSet.h>
+#include <vtkMultiBlockPLOT3DReader.h>
+#include <vtkNew.h>
+#include <vtkPiecewiseFunction.h>
+#include <vtkPointData.h>
+#include <vtkRenderer.h>
+#include <vtkSmartPointer.h>
+#include <vtkStructuredGrid.h>
+#include <vtkVolume.h>
+#include <vtkVolumeProperty.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+
+#ifndef BEZIERVOLUME_DATA_DIR
+#define BEZIERVOLUME_DATA_DIR "../shared/data"
+#endif
+
+namespace
+{
+struct Options
+{
+  std::string Scene = "warped32";
+  int Frames = 3;
+  int Threads = 0;
+  int Size = 512;
+  bool Trilinear = false;
+  bool PerLayer = false;
+  bool Reference = false;
+  bool Check = false;
+  double StepScale = 1.0;
+  std::string DataDir = BEZIERVOLUME_DATA_DIR;
+  std::string Out;
+};
+
+int Usage(const char* why)
+{
+  std::fprintf(stderr,
+    "%s\nusage: BezierVolumeProfile [--scene bluntfin|comb|post|warpedN|torusN] [--frames N]\n"
+    "  [--threads T] [--size PIXELS] [--trilinear] [--per-layer] [--reference]\n"
+    "  [--step-scale F] [--data-dir DIR] [--out image.raw] [--check]\n",
+    why);
+  return 2;
+}
+
+bool Parse(int argc, char* argv[], Options& o)
+{
+  for (int i = 1; i < argc; ++i)
+  {
+    const std::string a = argv[i];
+    auto value = [&]() -> const char*
+    {
+      if (i + 1 >= argc)
+        return nullptr;
+      return argv[++i];
+    };
+    const char* v = nullptr;
+    if (a == "--trilinear")
+      o.Trilinear = true;
+    else if (a == "--per-layer")
+      o.PerLayer = true;
+    else if (a == "--reference")
+      o.Reference = true;
+    else if (a == "--check")
+      o.Check = true;
+    else if (a == "--scene" && (v = value()))
+      o.Scene = v;
+    else if (a == "--data-dir" && (v = value()))
+      o.DataDir = v;
+    else if (a == "--out" && (v = value()))
+      o.Out = v;
+    else if (a == "--frames" && (v = value()))
+      o.Frames = std::atoi(v);
+    else if (a == "--threads" && (v = value()))
+      o.Threads = std::atoi(v);
+    else if (a == "--size" && (v = value()))
+      o.Size = std::atoi(v);
+    else if (a == "--step-scale" && (v = value()))
+      o.StepScale = std::atof(v);
+    else
+      return false;
+  }
+  return o.Frames >= 1 && o.Threads >= 0 && o.Size >= 1 && o.Size <= 16384 && o.StepScale > 0.0;
+}
+
+/// The scene's grid with its scalars active; null (with a message) where it cannot be made.
+vtkSmartPointer<vtkStructuredGrid> LoadGrid(const Options& o, bool& missing)
+{
+  missing = false;
+  const std::string& s = o.Scene;
+  if (s == "bluntfin" || s == "comb" || s == "post")
+  {
+    const std::string xyz = o.DataDir + "/" + s + "xyz.bin", q = o.DataDir + "/" + s + "q.bin";
+    if (!std::ifstream(xyz).good() || !std::ifstream(q).good())
+    {
+      std::fprintf(stderr, "%s or %s not found: skipped\n", xyz.c_str(), q.c_str());
+      missing = true;
+      return nullptr;
+    }
+    vtkNew<vtkMultiBlockPLOT3DReader> reader;
+    reader->SetXYZFileName(xyz.c_str());
+    reader->SetQFileName(q.c_str());
+    reader->SetScalarFunctionNumber(100);
+    reader->Update();
+    vtkSmartPointer<vtkStructuredGrid> grid =
+      vtkStructuredGrid::SafeDownCast(reader->GetOutput()->GetBlock(0));
+    if (grid && grid->GetPointData()->HasArray("Density"))
+    {
+      grid->GetPointData()->SetActiveScalars("Density");
+      return grid;
+    }
+    std::fprintf(stderr, "%s: no structured grid with Density\n", xyz.c_str());
+    return nullptr;
+  }
+  const bool warped = s.rfind("warped", 0) == 0, torus = s.rfind("torus", 0) == 0;
+  const std::string n = warped ? s.substr(6) : (torus ? s.substr(5) : std::string());
+  const int cells = n.empty() ? (torus ? 3 : 0) : std::atoi(n.c_str());
+  if (!(warped || torus) || cells < 1 || cells > 1024)
+  {
+    std::fprintf(stderr, "unknown scene %s\n", s.c_str());
+    return nullptr;
+  }
+  vtkNew<vtkBezierVolumeSource> source;
+  if (warped)
+  {
+    source->SetShapeToWarpedGrid();
+    source->SetDimensions(cells + 1, cells + 1, cells + 1);
+  }
+  else
+  {
+    source->SetShapeToTorus();
+    source->SetDimensions(2, 2, cells + 1);
+  }
+  source->Update();
+  vtkSmartPointer<vtkStructuredGrid> grid = source->GetOutput();
+  grid->GetPointData()->SetActiveScalars("Scalars");
+  return grid;
+}
+} // namespace
+
+int main(int argc, char* argv[])
+{
+  Options o;
+  if (!Parse(argc, argv, o))
+    return Usage("bad arguments");
+  bool missing = false;
+  vtkSmartPointer<vtkStructuredGrid> grid = LoadGrid(o, missing);
+  if (!grid)
+    return missing ? 125 : 1;
+
+  double range[2], b[6];
+  grid->GetPointData()->GetScalars()->GetRange(range);
+  grid->GetBounds(b);
+  const double d = std::sqrt(
+    (b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) + (b[5] - b[4]) * (b[5] - b[4]));
+  vtkNew<vtkColorTransferFunction> color;
+  color->SetColorSpaceToHSV();
+  color->HSVWrapOff();
+  color->AddHSVPoint(range[0], 0.6667, 1.0, 1.0);
+  color->AddHSVPoint(range[1], 0.0, 1.0, 1.0);
+  vtkNew<vtkPiecewiseFunction> opacity;
+  opacity->AddPoint(range[0], 0.0);
+  opacity->AddPoint(range[1], 0.5);
+  vtkNew<vtkVolumeProperty> property;
+  property->SetColor(color);
+  property->SetScalarOpacity(opacity);
+  property->SetScalarOpacityUnitDistance(d / 20.0);
+  property->SetInterpolationTypeToLinear();
+
+  vtkNew<vtkBezierVolumeMapper> mapper;
+  mapper->SetInputData(grid);
+  if (o.Trilinear)
+    mapper->SetInterpolationModeToTrilinear();
+  if (o.PerLayer)
+    mapper->SetOpacityModeToPerLayer();
+  if (o.Reference)
+    mapper->SetRenderMethodToReference();
+  mapper->SetStepScale(o.StepScale);
+  mapper->SetNumberOfThreads(o.Threads);
+  mapper->AutoAdjustSampleDistancesOff();
+
+  // The benchmark's camera (bv_contenders.place_camera), reset to fit a square view.
+  vtkNew<vtkVolume> volume;
+  volume->SetMapper(mapper);
+  volume->SetProperty(property);
+  vtkNew<vtkRenderer> renderer;
+  renderer->AddVolume(volume);
+  vtkCamera* camera = renderer->GetActiveCamera();
+  const double c[3] = { (b[0] + b[1]) / 2, (b[2] + b[3]) / 2, (b[4] + b[5]) / 2 };
+  camera->SetFocalPoint(c[0], c[1], c[2]);
+  camera->SetPosition(c[0] - d, c[1] - 0.6 * d, c[2] + 0.8 * d);
+  camera->SetViewUp(0, 0, 1);
+  renderer->ResetCamera();
+
+  std::printf("scene %s, %lld cells, %dx%d, %s, %s, step scale %g, threads %d\n", o.Scene.c_str(),
+    static_cast<long long>(grid->GetNumberOfCells()), o.Size, o.Size,
+    o.Trilinear ? "trilinear" : "tricubic", o.PerLayer ? "per-layer" : "physical", o.StepScale,
+    o.Threads);
+  vtkNew<vtkFloatArray> rgba, depth;
+  bool ok = true;
+  for (int f = 0; f < o.Frames; ++f)
+  {
+    if (f > 0)
+      camera->Azimuth(1.0);
+    const auto t0 = std::chrono::steady_clock::now();
+    const int rendered = mapper->RenderImage(property, camera->GetModelViewTransformMatrix(),
+      camera->GetProjectionTransformMatrix(1.0, -1, 1), o.Size, o.Size, rgba, depth);
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("frame %d %.4f s (setup %.1f, sort %.1f, composite %.1f ms) cells rendered %lld "
+                "culled %lld transparent %lld, samples %lld, segments %lld\n",
+      f, s, mapper->GetSetupTime(), mapper->GetSortTime(), mapper->GetCompositeTime(),
+      static_cast<long long>(mapper->GetNumberOfCellsRendered()),
+      static_cast<long long>(mapper->GetNumberOfCellsCulled()),
+      static_cast<long long>(mapper->GetNumberOfCellsTransparent()),
+      static_cast<long long>(mapper->GetNumberOfSamples()),
+      static_cast<long long>(mapper->GetNumberOfSegmentsComposited()));
+    ok = ok && rendered == 1 && (o.Reference || mapper->GetNumberOfSegmentsComposited() > 0);
+  }
+  if (!o.Out.empty())
+  {
+    std::ofstream out(o.Out, std::ios::binary);
+    out.write(reinterpret_cast<const char*>(rgba->GetPointer(0)),
+      static_cast<std::streamsize>(sizeof(float) * 4) * o.Size * o.Size);
+    if (!out)
+    {
+      std::fprintf(stderr, "cannot write %s\n", o.Out.c_str());
+      return 1;
+    }
+  }
+  if (o.Check && !ok)
+  {
+    std::fprintf(stderr, "a frame failed or composited nothing\n");
+    return 1;
+  }
+  return 0;
+}
