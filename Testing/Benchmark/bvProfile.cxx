@@ -12,29 +12,32 @@
  *     [--size PIXELS] [--trilinear] [--per-layer] [--reference] [--step-scale F]
  *     [--data-dir DIR] [--out image.raw] [--check]
  *
- * --out writes the last frame's premultiplied float RGBA (rows bottom up); --check exits
- * non-zero unless every frame rendered and composited segments. Exit code 125 when a PLOT3D
- * dataset is not found (a test's skip).
+ * --out writes the last frame's premultiplied float RGBA (rows bottom up). Exits 1 when a
+ * frame fails, and with --check also when a frame composited nothing; 2 on bad arguments; 125
+ * when a PLOT3D dataset is not found (a test's skip). --data-dir defaults to
+ * $BEZIERVOLUME_DATA_DIR, else the ../shared/data the build was configured with. Scenes:
+ * warpedN (N^3 cells, N <= 256), torusN (N cells, "torus" the paper's 3).
  */
 #include "vtkBezierVolumeMapper.h"
 #include "vtkBezierVolumeSource.h"
 
-#include <vtkCamera.h>
-#include <vtkColorTransferFunction.h>
-#include <vtkDataArray.h>
-#include <vtkFloatArray.h>
-#include <vtkMatrix4x4.h>
-#include <vtkMultiBlockDataSet.h>
-#include <vtkMultiBlockPLOT3DReader.h>
-#include <vtkNew.h>
-#include <vtkPiecewiseFunction.h>
-#include <vtkPointData.h>
-#include <vtkRenderer.h>
-#include <vtkSmartPointer.h>
-#include <vtkStructuredGrid.h>
-#include <vtkVolume.h>
-#include <vtkVolumeProperty.h>
+#include "vtkCamera.h"
+#include "vtkColorTransferFunction.h"
+#include "vtkDataArray.h"
+#include "vtkFloatArray.h"
+#include "vtkMatrix4x4.h"
+#include "vtkMultiBlockDataSet.h"
+#include "vtkMultiBlockPLOT3DReader.h"
+#include "vtkNew.h"
+#include "vtkPiecewiseFunction.h"
+#include "vtkPointData.h"
+#include "vtkRenderer.h"
+#include "vtkSmartPointer.h"
+#include "vtkStructuredGrid.h"
+#include "vtkVolume.h"
+#include "vtkVolumeProperty.h"
 
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -73,18 +76,39 @@ int Usage(const char* why)
   return 2;
 }
 
+/// A whole argument as an integer in [lo, hi] or a positive finite number: false otherwise.
+bool ToInt(const char* text, int lo, int hi, int& out)
+{
+  if (!text || !*text)
+    return false;
+  char* end = nullptr;
+  errno = 0;
+  const long v = std::strtol(text, &end, 10);
+  if (errno != 0 || *end != '\0' || v < lo || v > hi)
+    return false;
+  out = static_cast<int>(v);
+  return true;
+}
+bool ToPositive(const char* text, double& out)
+{
+  if (!text || !*text)
+    return false;
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(text, &end);
+  if (errno != 0 || *end != '\0' || !(v > 0.0) || !std::isfinite(v))
+    return false;
+  out = v;
+  return true;
+}
+
 bool Parse(int argc, char* argv[], Options& o)
 {
   for (int i = 1; i < argc; ++i)
   {
     const std::string a = argv[i];
-    auto value = [&]() -> const char*
-    {
-      if (i + 1 >= argc)
-        return nullptr;
-      return argv[++i];
-    };
-    const char* v = nullptr;
+    const char* v = i + 1 < argc ? argv[i + 1] : nullptr;
+    bool ok = true;
     if (a == "--trilinear")
       o.Trilinear = true;
     else if (a == "--per-layer")
@@ -93,24 +117,32 @@ bool Parse(int argc, char* argv[], Options& o)
       o.Reference = true;
     else if (a == "--check")
       o.Check = true;
-    else if (a == "--scene" && (v = value()))
-      o.Scene = v;
-    else if (a == "--data-dir" && (v = value()))
-      o.DataDir = v;
-    else if (a == "--out" && (v = value()))
-      o.Out = v;
-    else if (a == "--frames" && (v = value()))
-      o.Frames = std::atoi(v);
-    else if (a == "--threads" && (v = value()))
-      o.Threads = std::atoi(v);
-    else if (a == "--size" && (v = value()))
-      o.Size = std::atoi(v);
-    else if (a == "--step-scale" && (v = value()))
-      o.StepScale = std::atof(v);
+    else if (!v)
+      return false;
     else
+    {
+      ++i; // the options below take a value
+      if (a == "--scene")
+        o.Scene = v;
+      else if (a == "--data-dir")
+        o.DataDir = v;
+      else if (a == "--out")
+        o.Out = v;
+      else if (a == "--frames")
+        ok = ToInt(v, 1, 10000, o.Frames);
+      else if (a == "--threads")
+        ok = ToInt(v, 0, 256, o.Threads);
+      else if (a == "--size")
+        ok = ToInt(v, 1, 8192, o.Size);
+      else if (a == "--step-scale")
+        ok = ToPositive(v, o.StepScale);
+      else
+        ok = false;
+    }
+    if (!ok)
       return false;
   }
-  return o.Frames >= 1 && o.Threads >= 0 && o.Size >= 1 && o.Size <= 16384 && o.StepScale > 0.0;
+  return true;
 }
 
 /// The scene's grid with its scalars active; null (with a message) where it cannot be made.
@@ -145,7 +177,7 @@ vtkSmartPointer<vtkStructuredGrid> LoadGrid(const Options& o, bool& missing)
   const bool warped = s.rfind("warped", 0) == 0, torus = s.rfind("torus", 0) == 0;
   const std::string n = warped ? s.substr(6) : (torus ? s.substr(5) : std::string());
   const int cells = n.empty() ? (torus ? 3 : 0) : std::atoi(n.c_str());
-  if (!(warped || torus) || cells < 1 || cells > 1024)
+  if (!(warped || torus) || cells < 1 || cells > 256)
   {
     std::fprintf(stderr, "unknown scene %s\n", s.c_str());
     return nullptr;
@@ -171,6 +203,8 @@ vtkSmartPointer<vtkStructuredGrid> LoadGrid(const Options& o, bool& missing)
 int main(int argc, char* argv[])
 {
   Options o;
+  if (const char* dir = std::getenv("BEZIERVOLUME_DATA_DIR"))
+    o.DataDir = dir; // as the tests set it; --data-dir overrides
   if (!Parse(argc, argv, o))
     return Usage("bad arguments");
   bool missing = false;
@@ -224,18 +258,25 @@ int main(int argc, char* argv[])
 
   std::printf("scene %s, %lld cells, %dx%d, %s, %s, step scale %g, threads %d\n", o.Scene.c_str(),
     static_cast<long long>(grid->GetNumberOfCells()), o.Size, o.Size,
-    o.Trilinear ? "trilinear" : "tricubic", o.PerLayer ? "per-layer" : "physical", o.StepScale,
-    o.Threads);
-  vtkNew<vtkFloatArray> rgba, depth;
-  bool ok = true;
+    o.Trilinear ? "trilinear" : "tricubic", o.PerLayer ? "per-layer" : "physical",
+    mapper->GetStepScale(), mapper->GetNumberOfThreads());
+  vtkNew<vtkFloatArray> rgba;
+  bool failed = false, empty = false, lastRendered = false;
   for (int f = 0; f < o.Frames; ++f)
   {
     if (f > 0)
       camera->Azimuth(1.0);
     const auto t0 = std::chrono::steady_clock::now();
-    const int rendered = mapper->RenderImage(property, camera->GetModelViewTransformMatrix(),
-      camera->GetProjectionTransformMatrix(1.0, -1, 1), o.Size, o.Size, rgba, depth);
+    lastRendered =
+      mapper->RenderImage(property, camera->GetModelViewTransformMatrix(),
+        camera->GetProjectionTransformMatrix(1.0, -1, 1), o.Size, o.Size, rgba, nullptr) == 1;
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!lastRendered)
+    {
+      std::printf("frame %d failed\n", f);
+      failed = true;
+      continue;
+    }
     std::printf("frame %d %.4f s (setup %.1f, sort %.1f, composite %.1f ms) cells rendered %lld "
                 "culled %lld transparent %lld, samples %lld, segments %lld\n",
       f, s, mapper->GetSetupTime(), mapper->GetSortTime(), mapper->GetCompositeTime(),
@@ -244,22 +285,30 @@ int main(int argc, char* argv[])
       static_cast<long long>(mapper->GetNumberOfCellsTransparent()),
       static_cast<long long>(mapper->GetNumberOfSamples()),
       static_cast<long long>(mapper->GetNumberOfSegmentsComposited()));
-    ok = ok && rendered == 1 && (o.Reference || mapper->GetNumberOfSegmentsComposited() > 0);
+    empty = empty || (!o.Reference && mapper->GetNumberOfSegmentsComposited() == 0);
   }
+  const vtkIdType values = static_cast<vtkIdType>(4) * o.Size * o.Size;
   if (!o.Out.empty())
   {
+    if (!lastRendered || rgba->GetNumberOfValues() != values)
+    {
+      std::fprintf(stderr, "the last frame failed: %s not written\n", o.Out.c_str());
+      return 1;
+    }
     std::ofstream out(o.Out, std::ios::binary);
     out.write(reinterpret_cast<const char*>(rgba->GetPointer(0)),
-      static_cast<std::streamsize>(sizeof(float) * 4) * o.Size * o.Size);
+      static_cast<std::streamsize>(sizeof(float)) * values);
     if (!out)
     {
       std::fprintf(stderr, "cannot write %s\n", o.Out.c_str());
       return 1;
     }
   }
-  if (o.Check && !ok)
+  if (failed)
+    return 1;
+  if (o.Check && empty)
   {
-    std::fprintf(stderr, "a frame failed or composited nothing\n");
+    std::fprintf(stderr, "a frame composited nothing\n");
     return 1;
   }
   return 0;
