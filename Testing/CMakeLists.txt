@@ -144,6 +144,9 @@ target_link_libraries(BezierVolumeProfile PRIVATE BezierVolume::Filters BezierVo
   VTK::CommonCore VTK::CommonDataModel VTK::IOParallel VTK::RenderingCore VTK::RenderingVolume)
 target_compile_definitions(BezierVolumeProfile PRIVATE
   "BEZIERVOLUME_DATA_DIR=\"${BEZIERVOLUME_DATA_DIR}\"")
+# The mapper tests' scene helpers (the paper's hue ramp property).
+target_include_directories(BezierVolumeProfile PRIVATE
+  "${PROJECT_SOURCE_DIR}/Rendering/Testing/Cxx")
 bezier_volume_test(BezierVolume-Profile-Warped
   "$<TARGET_FILE:BezierVolumeProfile>" --scene warped8 --frames 2 --threads 2 --size 64 --check)
 bezier_volume_test(BezierVolume-Profile-BluntFin

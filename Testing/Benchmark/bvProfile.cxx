@@ -22,20 +22,20 @@
 #include "vtkBezierVolumeSource.h"
 
 #include "vtkCamera.h"
-#include "vtkColorTransferFunction.h"
 #include "vtkDataArray.h"
 #include "vtkFloatArray.h"
 #include "vtkMatrix4x4.h"
 #include "vtkMultiBlockDataSet.h"
 #include "vtkMultiBlockPLOT3DReader.h"
 #include "vtkNew.h"
-#include "vtkPiecewiseFunction.h"
 #include "vtkPointData.h"
 #include "vtkRenderer.h"
 #include "vtkSmartPointer.h"
 #include "vtkStructuredGrid.h"
 #include "vtkVolume.h"
 #include "vtkVolumeProperty.h"
+
+#include "bvMapperTestUtilities.h" // HueRampProperty, shared with the mapper's tests
 
 #include <cerrno>
 #include <chrono>
@@ -217,19 +217,9 @@ int main(int argc, char* argv[])
   grid->GetBounds(b);
   const double d = std::sqrt(
     (b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) + (b[5] - b[4]) * (b[5] - b[4]));
-  vtkNew<vtkColorTransferFunction> color;
-  color->SetColorSpaceToHSV();
-  color->HSVWrapOff();
-  color->AddHSVPoint(range[0], 0.6667, 1.0, 1.0);
-  color->AddHSVPoint(range[1], 0.0, 1.0, 1.0);
-  vtkNew<vtkPiecewiseFunction> opacity;
-  opacity->AddPoint(range[0], 0.0);
-  opacity->AddPoint(range[1], 0.5);
-  vtkNew<vtkVolumeProperty> property;
-  property->SetColor(color);
-  property->SetScalarOpacity(opacity);
-  property->SetScalarOpacityUnitDistance(d / 20.0);
-  property->SetInterpolationTypeToLinear();
+  // The benchmark's transfer function (bv_contenders.make_property): the paper's hue ramp,
+  // opacity 0 -> 0.5, unit distance diagonal / 20.
+  vtkSmartPointer<vtkVolumeProperty> property = HueRampProperty(range[0], range[1], 0.5, d / 20.0);
 
   vtkNew<vtkBezierVolumeMapper> mapper;
   mapper->SetInputData(grid);
