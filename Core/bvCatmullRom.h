@@ -22,6 +22,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 namespace bv
@@ -86,6 +87,137 @@ inline void SegmentBezier(
 }
 
 /**
+ * SegmentBezier's central case (both neighbours present) along the row of four points
+ * in0..in3 to out0..out3, four channels at once, without a branch (the compiler pairs them in
+ * vector registers); with limitData the fourth channel again through the limiter. The points
+ * are read before anything is written: the compiler cannot tell the output from the input,
+ * and read between the stores it kept part of this scalar.
+ */
+inline void CentralRow(double beta, bool limitData, const double* in0, const double* in1,
+  const double* in2, const double* in3, double* out0, double* out1, double* out2, double* out3)
+{
+  const double half = 0.5 * beta;
+  constexpr double Third = 1.0 / 3.0;
+  double a[4], b[4], c[4], d[4], inner1[4], inner2[4];
+  for (int ch = 0; ch < 4; ++ch)
+  {
+    a[ch] = in0[ch];
+    b[ch] = in1[ch];
+    c[ch] = in2[ch];
+    d[ch] = in3[ch];
+  }
+  for (int ch = 0; ch < 4; ++ch)
+  {
+    inner1[ch] = b[ch] + half * (c[ch] - a[ch]) * Third;
+    inner2[ch] = c[ch] - half * (d[ch] - b[ch]) * Third;
+  }
+  if (limitData)
+  {
+    const double v[4] = { a[3], b[3], c[3], d[3] };
+    double r[4];
+    SegmentBezier(v, true, true, beta, true, r);
+    inner1[3] = r[1];
+    inner2[3] = r[2];
+  }
+  // Each output's four channels in a loop of its own: the outputs may overlap for all the
+  // compiler knows, so interleaved stores would stay scalar.
+  for (int ch = 0; ch < 4; ++ch)
+    out0[ch] = b[ch];
+  for (int ch = 0; ch < 4; ++ch)
+    out1[ch] = inner1[ch];
+  for (int ch = 0; ch < 4; ++ch)
+    out2[ch] = inner2[ch];
+  for (int ch = 0; ch < 4; ++ch)
+    out3[ch] = c[ch];
+}
+
+/**
+ * The passes along i and j of CellControlPoints' interior path (every node valid, four
+ * channels) on one node layer along k: window, alongI and alongJ hold the layer's 16 points
+ * [(a + 4b) * 4 + ch]. They depend on that layer alone.
+ */
+inline void CentralLayer(
+  double beta, bool limitData, const double* window, double* alongI, double* alongJ)
+{
+  auto row = [&](const double* in, double* out, int first, int stride)
+  {
+    CentralRow(beta, limitData, in + 4 * first, in + 4 * (first + stride),
+      in + 4 * (first + 2 * stride), in + 4 * (first + 3 * stride), out + 4 * first,
+      out + 4 * (first + stride), out + 4 * (first + 2 * stride), out + 4 * (first + 3 * stride));
+  };
+  for (int b = 0; b < 4; ++b)
+    row(window, alongI, 4 * b, 1);
+  for (int A = 0; A < 4; ++A)
+    row(alongI, alongJ, A, 4);
+}
+
+/// The pass along k: the four layers' alongJ (CentralLayer) to the control points out.
+inline void CentralAlongK(double beta, bool limitData, const double* const alongJ[4], double* out)
+{
+  for (int p = 0; p < 16; ++p)
+    CentralRow(beta, limitData, alongJ[0] + 4 * p, alongJ[1] + 4 * p, alongJ[2] + 4 * p,
+      alongJ[3] + 4 * p, out + 4 * p, out + 4 * (p + 16), out + 4 * (p + 32), out + 4 * (p + 48));
+}
+
+/**
+ * CellControlPoints' interior path kept from cell to cell: the passes along i and j of each
+ * node layer along k depend on that layer alone, so a cell next to the one before along k
+ * (the mapper's visibility order goes that way for most cells) takes three of its four layers
+ * as they are and gathers and computes only the new one: a quarter of the window and of the
+ * passes along i and j, all of the pass along k, the same bits. The layers are a ring, layer
+ * c of the window in slot (Ring + c) % 4, so nothing is copied.
+ */
+struct ControlPointCache
+{
+  double Window[4][16 * 4]; ///< per slot: a node layer's 16 nodes [(a + 4b) * 4 + ch]
+  double AlongI[4][16 * 4]; ///< its pass along i
+  double AlongJ[4][16 * 4]; ///< then along j
+  int Ring = 0;
+  const void* Source = nullptr; ///< the grid of the kept cell; null: none kept
+  int Cell[3] = { 0, 0, 0 };
+  double Beta = 0.0;
+  bool LimitData = false;
+
+  void Reset() { this->Source = nullptr; }
+  /// The slot of window layer c (0-3 along k).
+  int Slot(int c) const { return (this->Ring + c) & 3; }
+  /**
+   * Whether cell (ci, cj, ck) of source, with the same tension and limiter, is the kept
+   * cell's neighbour along k: then step (+1 or -1) says on which side.
+   */
+  bool NextAlongK(
+    const void* source, int ci, int cj, int ck, double beta, bool limitData, int& step) const
+  {
+    if (!this->Source || source != this->Source || beta != this->Beta ||
+      limitData != this->LimitData || ci != this->Cell[0] || cj != this->Cell[1])
+      return false;
+    step = ck - this->Cell[2];
+    return step == 1 || step == -1;
+  }
+  /// Turns the ring by step (+1 or -1): the slot of the dropped layer becomes that of the
+  /// new one (layer 3 for +1, 0 for -1), which the caller fills and computes.
+  int Turn(int step)
+  {
+    this->Ring = (this->Ring + step) & 3;
+    return this->Slot(step > 0 ? 3 : 0);
+  }
+  /// Computes the control points of the layers held (CentralAlongK) into out, and keeps them
+  /// as those of cell (ci, cj, ck) of source.
+  void Finish(const void* source, int ci, int cj, int ck, double beta, bool limitData, double* out)
+  {
+    const double* const alongJ[4] = { this->AlongJ[this->Slot(0)], this->AlongJ[this->Slot(1)],
+      this->AlongJ[this->Slot(2)], this->AlongJ[this->Slot(3)] };
+    CentralAlongK(beta, limitData, alongJ, out);
+    this->Source = source;
+    this->Cell[0] = ci;
+    this->Cell[1] = cj;
+    this->Cell[2] = ck;
+    this->Beta = beta;
+    this->LimitData = limitData;
+  }
+};
+
+/**
  * Separable construction of one cell's 4x4x4 control tensor from its 4x4x4 node window.
  *
  * window[(a + 4b + 16c) * nc + ch] holds node (s_i-1+a, s_j-1+b, s_k-1+c), channel ch;
@@ -145,60 +277,18 @@ inline void CellControlPoints(const double* window, const uint8_t* valid, int nc
         o[(first + t * stride) * nc + ch] = r[t];
     }
   };
-  // Every node valid (a cell away from the grid's boundary and blanking), four channels: each
-  // row's tangents are central (SegmentBezier with both neighbours, unrolled).
-  if (nc == 4 && std::all_of(valid, valid + 64, [](uint8_t f) { return f != 0; }))
+  // Every node valid (a cell away from the grid's boundary and blanking), four channels, the
+  // geometry not limited: each row's tangents are central (CentralRow), layer by layer along
+  // k, then along k.
+  if (nc == 4 && std::all_of(valid, valid + 64, [](uint8_t f) { return f != 0; }) &&
+    !(limitChannel && (limitChannel[0] || limitChannel[1] || limitChannel[2])))
   {
-    const bool limit3 = limitChannel && limitChannel[3];
-    const double half = 0.5 * beta;
-    auto central = [&](const double* in, double* o, int first, int stride)
-    {
-      const double* p0 = in + 4 * first;
-      const double* p1 = p0 + 4 * stride;
-      const double* p2 = p1 + 4 * stride;
-      const double* p3 = p2 + 4 * stride;
-      double* o0 = o + 4 * first;
-      double* o1 = o0 + 4 * stride;
-      double* o2 = o1 + 4 * stride;
-      double* o3 = o2 + 4 * stride;
-      // SegmentBezier's central case on the four channels at once, without a branch (the
-      // compiler pairs them in vector registers); the limited data channel again after. The
-      // points are read before anything is written: the compiler cannot tell the output from
-      // the input, and read between the stores it kept part of this scalar.
-      constexpr double Third = 1.0 / 3.0;
-      double a[4], b[4], c[4], d[4];
-      for (int ch = 0; ch < 4; ++ch)
-      {
-        a[ch] = p0[ch];
-        b[ch] = p1[ch];
-        c[ch] = p2[ch];
-        d[ch] = p3[ch];
-      }
-      for (int ch = 0; ch < 4; ++ch)
-      {
-        o0[ch] = b[ch];
-        o1[ch] = b[ch] + half * (c[ch] - a[ch]) * Third;
-        o2[ch] = c[ch] - half * (d[ch] - b[ch]) * Third;
-        o3[ch] = c[ch];
-      }
-      if (limit3)
-      {
-        const double v[4] = { a[3], b[3], c[3], d[3] };
-        double r[4];
-        SegmentBezier(v, true, true, beta, true, r);
-        o1[3] = r[1];
-        o2[3] = r[2];
-      }
-    };
+    const bool limitData = limitChannel && limitChannel[3];
+    double alongI[64 * 4], alongJ[64 * 4];
     for (int c = 0; c < 4; ++c)
-      for (int b = 0; b < 4; ++b)
-        central(window, p1, 4 * b + 16 * c, 1);
-    for (int c = 0; c < 4; ++c)
-      for (int A = 0; A < 4; ++A)
-        central(p1, p2, A + 16 * c, 4);
-    for (int B = 0; B < 4; ++B)
-      for (int A = 0; A < 4; ++A)
-        central(p2, out, A + 4 * B, 16);
+      CentralLayer(beta, limitData, window + 64 * c, alongI + 64 * c, alongJ + 64 * c);
+    const double* const layers[4] = { alongJ, alongJ + 64, alongJ + 128, alongJ + 192 };
+    CentralAlongK(beta, limitData, layers, out);
     return;
   }
   // Pass 1 along i: rows (b, c) of the window; pass 2 along j; pass 3 along k.

@@ -332,6 +332,70 @@ void vtkBezierVolumeGridNodes::CellCorners(int ci, int cj, int ck, double out[32
 }
 
 bool vtkBezierVolumeGridNodes::CellControlPoints(int ci, int cj, int ck, double beta,
+  const uint8_t* limitChannel, double* out, std::vector<double>& scratch,
+  bv::ControlPointCache& cache) const
+{
+  const int* dims = this->Dimensions;
+  const bool interior =
+    ci >= 1 && cj >= 1 && ck >= 1 && ci + 2 < dims[0] && cj + 2 < dims[1] && ck + 2 < dims[2];
+  const bool limitGeometry =
+    limitChannel && (limitChannel[0] != 0 || limitChannel[1] != 0 || limitChannel[2] != 0);
+  const bool limitData = limitChannel && limitChannel[3] != 0;
+  bool done = false;
+  // The interior path on directly read nodes (the mapper's input), as CellControlPoints takes it.
+  auto central = [&](auto&& readNode)
+  {
+    const vtkIdType sj = dims[0], sk = static_cast<vtkIdType>(dims[0]) * dims[1];
+    const vtkIdType first = this->NodeId(ci - 1, cj - 1, ck - 1);
+    const uint8_t* nodeValid = this->NodeValid.data();
+    // Node layer c of the window (16 nodes) into slot; false if one is not valid.
+    auto gather = [&](int c, int slot)
+    {
+      double* layer = cache.Window[slot];
+      for (int b = 0; b < 4; ++b)
+        for (int a = 0; a < 4; ++a)
+        {
+          const vtkIdType p = first + a + sj * b + sk * c;
+          if (!nodeValid[p])
+            return false;
+          readNode(p, layer + 4 * (a + 4 * b));
+        }
+      return true;
+    };
+    int step = 0;
+    if (cache.NextAlongK(this, ci, cj, ck, beta, limitData, step))
+    {
+      // Three layers kept (the cell before had all its nodes valid): the new one alone.
+      const int slot = cache.Turn(step);
+      if (!gather(step > 0 ? 3 : 0, slot))
+      {
+        cache.Reset();
+        return; // not the interior path: CellControlPoints below
+      }
+      bv::CentralLayer(beta, limitData, cache.Window[slot], cache.AlongI[slot], cache.AlongJ[slot]);
+    }
+    else
+    {
+      cache.Ring = 0;
+      for (int c = 0; c < 4; ++c)
+        if (!gather(c, c))
+        {
+          cache.Reset();
+          return;
+        }
+      for (int c = 0; c < 4; ++c)
+        bv::CentralLayer(beta, limitData, cache.Window[c], cache.AlongI[c], cache.AlongJ[c]);
+    }
+    cache.Finish(this, ci, cj, ck, beta, limitData, out);
+    done = true;
+  };
+  // (An invalid corner is an invalid window node: CellControlPoints then says so.)
+  if (interior && !limitGeometry && this->WithDirectNodes(central) && done)
+    return true;
+  return this->CellControlPoints(ci, cj, ck, beta, limitChannel, out, scratch);
+}
+
+bool vtkBezierVolumeGridNodes::CellControlPoints(int ci, int cj, int ck, double beta,
   const uint8_t* limitChannel, double* out, std::vector<double>& scratch) const
 {
   const int nc = this->NumberOfChannels;

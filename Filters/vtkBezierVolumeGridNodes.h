@@ -36,6 +36,10 @@
 class vtkDataArray;
 class vtkObject;
 class vtkStructuredGrid;
+namespace bv
+{
+struct ControlPointCache;
+}
 
 class VTKBEZIERVOLUMEFILTERS_EXPORT vtkBezierVolumeGridNodes
 {
@@ -110,6 +114,17 @@ public:
    */
   bool CellControlPoints(int ci, int cj, int ck, double beta, const uint8_t* limitChannel,
     double* out, std::vector<double>& scratch) const;
+
+  /**
+   * The same control points, the same bits, keeping the interior path's node layers in cache
+   * (bvCatmullRom.h): where the cell before was this one's neighbour along k, the three node
+   * layers the two share and their passes along i and j are taken from it, and only a quarter
+   * of the window is read (for a caller that goes from cell to neighbouring cell, as the
+   * mapper's visibility order mostly does along k). Reset the cache whenever the nodes may
+   * have changed (it knows its grid by address only).
+   */
+  bool CellControlPoints(int ci, int cj, int ck, double beta, const uint8_t* limitChannel,
+    double* out, std::vector<double>& scratch, bv::ControlPointCache& cache) const;
 
   /// Channels 0-3 of the 8 corners of cell (ci, cj, ck), corner (i, j, k) at out[4 (i + 2 j +
   /// 4 k)]: the values of NodeValue, the node ids worked out once and referenced float or

@@ -39,6 +39,7 @@
 #include "vtkVolumeProperty.h"
 
 #include "bvBernstein.h"
+#include "bvCatmullRom.h"
 #include "bvCellRenderer.h"
 #include "bvOpacity.h"
 #include "bvReferenceIntegrator.h"
@@ -220,8 +221,9 @@ struct vtkBezierVolumeBlock
   }
 
   /// 64 control points (x, y, z, scalar) of local cell c. False when the cell is skipped.
+  /// With a cache (structured blocks, tricubic), a neighbour of the cell before shares its work.
   bool ControlPoints(vtkIdType c, bool trilinear, double beta, bool limit, double* out,
-    std::vector<double>& scratch) const
+    std::vector<double>& scratch, bv::ControlPointCache* cache = nullptr) const
   {
     if (this->Structured)
     {
@@ -239,7 +241,9 @@ struct vtkBezierVolumeBlock
         return true;
       }
       const uint8_t limitChannel[4] = { 0, 0, 0, static_cast<uint8_t>(limit ? 1 : 0) };
-      return this->Nodes.CellControlPoints(ci, cj, ck, beta, limitChannel, out, scratch);
+      return cache
+        ? this->Nodes.CellControlPoints(ci, cj, ck, beta, limitChannel, out, scratch, *cache)
+        : this->Nodes.CellControlPoints(ci, cj, ck, beta, limitChannel, out, scratch);
     }
     const vtkIdType id = this->CellIds[c];
     const vtkIdType* pts = nullptr;
@@ -313,7 +317,8 @@ public:
   {
     bv::CellRenderer Renderer;
     std::vector<double> Scratch;
-    uint64_t LastFrame = 0; // the frame (Frames) that used it last
+    bv::ControlPointCache ControlCache; // the last cell's control point tensors (reset a frame)
+    uint64_t LastFrame = 0;             // the frame (Frames) that used it last
   };
   std::vector<std::unique_ptr<Worker>> Workers;
   uint64_t Frames = 0; // frames composited by the workers
@@ -400,10 +405,10 @@ public:
 
   /// 64 control points (x, y, z, scalar) of cell c. False when the cell is skipped.
   bool ControlPoints(vtkIdType c, bool trilinear, double beta, bool limit, double* out,
-    std::vector<double>& scratch) const
+    std::vector<double>& scratch, bv::ControlPointCache* cache = nullptr) const
   {
     const vtkBezierVolumeBlock& b = this->BlockOf(c);
-    return b.ControlPoints(c - b.Offset, trilinear, beta, limit, out, scratch);
+    return b.ControlPoints(c - b.Offset, trilinear, beta, limit, out, scratch, cache);
   }
 
   /// Finds the boundary faces of the cells (no neighbour in their block) whose four distinct
@@ -1636,6 +1641,9 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
           // This thread's renderer and its stores of faces, taken by its bands in turn.
           vtkInternals::Worker& worker = *in.Workers[static_cast<size_t>(thread)];
           bv::CellRenderer& renderer = worker.Renderer;
+          // The grids' nodes may have changed since the frame before.
+          bv::ControlPointCache& cache = worker.ControlCache;
+          cache.Reset();
           int64_t faceIds[6];
           // This thread's batch times over their bands' rows (differences, for RowCost).
           std::vector<double> cost(rows.empty() ? 0 : static_cast<size_t>(H) + 1, 0.0);
@@ -1661,7 +1669,8 @@ bool vtkBezierVolumeMapper::RenderFrame(vtkVolumeProperty* property, vtkRenderWi
                 if (in.Cycle[o] != bv::NotInCycle && !renderer.IsDeferred())
                   renderer.BeginDeferred();
                 const bv::PixelRect r = in.Box[c].Rect().Intersect(band);
-                if (!r.Empty() && in.ControlPoints(c, trilinear, beta, limit, ctrl, worker.Scratch))
+                if (!r.Empty() &&
+                  in.ControlPoints(c, trilinear, beta, limit, ctrl, worker.Scratch, &cache))
                 {
                   const long long cells = st.Cells;
                   in.FaceIds(c, faceIds);
