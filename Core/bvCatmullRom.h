@@ -22,7 +22,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <type_traits>
+#include <cstring>
 #include <vector>
 
 namespace bv
@@ -87,100 +87,86 @@ inline void SegmentBezier(
 }
 
 /**
- * SegmentBezier's central case (both neighbours present) along the row of four points
- * in0..in3 to out0..out3, four channels at once, without a branch (the compiler pairs them in
- * vector registers); with limitData the fourth channel again through the limiter. The points
- * are read before anything is written: the compiler cannot tell the output from the input,
- * and read between the stores it kept part of this scalar.
+ * The passes of CellControlPoints' interior path (every node valid, four channels; only the
+ * fourth, the data, limited with limitData) on tensors [(a + 4b + 16c) * 4 + ch]: along i
+ * (window to alongI) and along j (alongI to alongJ) on the node layers c0 <= c < c1 along k,
+ * which depend on those layers alone; then, with out, along k (alongJ to the control points).
  */
-inline void CentralRow(double beta, bool limitData, const double* in0, const double* in1,
-  const double* in2, const double* in3, double* out0, double* out1, double* out2, double* out3)
+inline void CentralPasses(double beta, bool limitData, const double* window, double* alongI,
+  double* alongJ, int c0, int c1, double* out)
 {
   const double half = 0.5 * beta;
-  constexpr double Third = 1.0 / 3.0;
-  double a[4], b[4], c[4], d[4], inner1[4], inner2[4];
-  for (int ch = 0; ch < 4; ++ch)
+  // SegmentBezier's central case along one row of four (first index, stride) from in to o, on
+  // the four channels at once, without a branch (the compiler pairs them in vector registers);
+  // the limited data channel again after. The points are read before anything is written: the
+  // compiler cannot tell the output from the input, and read between the stores it kept part
+  // of this scalar.
+  auto central = [&](const double* in, double* o, int first, int stride)
   {
-    a[ch] = in0[ch];
-    b[ch] = in1[ch];
-    c[ch] = in2[ch];
-    d[ch] = in3[ch];
-  }
-  for (int ch = 0; ch < 4; ++ch)
-  {
-    inner1[ch] = b[ch] + half * (c[ch] - a[ch]) * Third;
-    inner2[ch] = c[ch] - half * (d[ch] - b[ch]) * Third;
-  }
-  if (limitData)
-  {
-    const double v[4] = { a[3], b[3], c[3], d[3] };
-    double r[4];
-    SegmentBezier(v, true, true, beta, true, r);
-    inner1[3] = r[1];
-    inner2[3] = r[2];
-  }
-  // Each output's four channels in a loop of its own: the outputs may overlap for all the
-  // compiler knows, so interleaved stores would stay scalar.
-  for (int ch = 0; ch < 4; ++ch)
-    out0[ch] = b[ch];
-  for (int ch = 0; ch < 4; ++ch)
-    out1[ch] = inner1[ch];
-  for (int ch = 0; ch < 4; ++ch)
-    out2[ch] = inner2[ch];
-  for (int ch = 0; ch < 4; ++ch)
-    out3[ch] = c[ch];
-}
-
-/**
- * The passes along i and j of CellControlPoints' interior path (every node valid, four
- * channels) on one node layer along k: window, alongI and alongJ hold the layer's 16 points
- * [(a + 4b) * 4 + ch]. They depend on that layer alone.
- */
-inline void CentralLayer(
-  double beta, bool limitData, const double* window, double* alongI, double* alongJ)
-{
-  auto row = [&](const double* in, double* out, int first, int stride)
-  {
-    CentralRow(beta, limitData, in + 4 * first, in + 4 * (first + stride),
-      in + 4 * (first + 2 * stride), in + 4 * (first + 3 * stride), out + 4 * first,
-      out + 4 * (first + stride), out + 4 * (first + 2 * stride), out + 4 * (first + 3 * stride));
+    const double* p0 = in + 4 * first;
+    const double* p1 = p0 + 4 * stride;
+    const double* p2 = p1 + 4 * stride;
+    const double* p3 = p2 + 4 * stride;
+    double* o0 = o + 4 * first;
+    double* o1 = o0 + 4 * stride;
+    double* o2 = o1 + 4 * stride;
+    double* o3 = o2 + 4 * stride;
+    constexpr double Third = 1.0 / 3.0;
+    double a[4], b[4], c[4], d[4];
+    for (int ch = 0; ch < 4; ++ch)
+    {
+      a[ch] = p0[ch];
+      b[ch] = p1[ch];
+      c[ch] = p2[ch];
+      d[ch] = p3[ch];
+    }
+    for (int ch = 0; ch < 4; ++ch)
+    {
+      o0[ch] = b[ch];
+      o1[ch] = b[ch] + half * (c[ch] - a[ch]) * Third;
+      o2[ch] = c[ch] - half * (d[ch] - b[ch]) * Third;
+      o3[ch] = c[ch];
+    }
+    if (limitData)
+    {
+      const double v[4] = { a[3], b[3], c[3], d[3] };
+      double r[4];
+      SegmentBezier(v, true, true, beta, true, r);
+      o1[3] = r[1];
+      o2[3] = r[2];
+    }
   };
-  for (int b = 0; b < 4; ++b)
-    row(window, alongI, 4 * b, 1);
-  for (int A = 0; A < 4; ++A)
-    row(alongI, alongJ, A, 4);
-}
-
-/// The pass along k: the four layers' alongJ (CentralLayer) to the control points out.
-inline void CentralAlongK(double beta, bool limitData, const double* const alongJ[4], double* out)
-{
-  for (int p = 0; p < 16; ++p)
-    CentralRow(beta, limitData, alongJ[0] + 4 * p, alongJ[1] + 4 * p, alongJ[2] + 4 * p,
-      alongJ[3] + 4 * p, out + 4 * p, out + 4 * (p + 16), out + 4 * (p + 32), out + 4 * (p + 48));
+  for (int c = c0; c < c1; ++c)
+    for (int b = 0; b < 4; ++b)
+      central(window, alongI, 4 * b + 16 * c, 1);
+  for (int c = c0; c < c1; ++c)
+    for (int A = 0; A < 4; ++A)
+      central(alongI, alongJ, A + 16 * c, 4);
+  if (out)
+    for (int B = 0; B < 4; ++B)
+      for (int A = 0; A < 4; ++A)
+        central(alongJ, out, A + 4 * B, 16);
 }
 
 /**
  * CellControlPoints' interior path kept from cell to cell: the passes along i and j of each
  * node layer along k depend on that layer alone, so a cell next to the one before along k
- * (the mapper's visibility order goes that way for most cells) takes three of its four layers
- * as they are and gathers and computes only the new one: a quarter of the window and of the
- * passes along i and j, all of the pass along k, the same bits. The layers are a ring, layer
- * c of the window in slot (Ring + c) % 4, so nothing is copied.
+ * (the mapper's visibility order goes that way for most cells in many views) moves three of
+ * its four layers after those passes along by one and gathers and computes only the new
+ * layer: a quarter of the window and of the passes along i and j, all of the pass along k, the
+ * same bits.
  */
 struct ControlPointCache
 {
-  double Window[4][16 * 4]; ///< per slot: a node layer's 16 nodes [(a + 4b) * 4 + ch]
-  double AlongI[4][16 * 4]; ///< its pass along i
-  double AlongJ[4][16 * 4]; ///< then along j
-  int Ring = 0;
+  double Window[64 * 4];        ///< the node window (after a move along k, only its new layer)
+  double AlongI[64 * 4];        ///< the pass along i (likewise)
+  double AlongJ[64 * 4];        ///< the pass along j, all four layers
   const void* Source = nullptr; ///< the grid of the kept cell; null: none kept
   int Cell[3] = { 0, 0, 0 };
   double Beta = 0.0;
   bool LimitData = false;
 
   void Reset() { this->Source = nullptr; }
-  /// The slot of window layer c (0-3 along k).
-  int Slot(int c) const { return (this->Ring + c) & 3; }
   /**
    * Whether cell (ci, cj, ck) of source, with the same tension and limiter, is the kept
    * cell's neighbour along k: then step (+1 or -1) says on which side.
@@ -194,20 +180,21 @@ struct ControlPointCache
     step = ck - this->Cell[2];
     return step == 1 || step == -1;
   }
-  /// Turns the ring by step (+1 or -1): the slot of the dropped layer becomes that of the
-  /// new one (layer 3 for +1, 0 for -1), which the caller fills and computes.
-  int Turn(int step)
+  /// Moves the kept layers of AlongJ by step (+1 or -1) along k; returns the index along k
+  /// of the new layer (3 for +1, 0 for -1), which the caller gathers into Window.
+  int Move(int step)
   {
-    this->Ring = (this->Ring + step) & 3;
-    return this->Slot(step > 0 ? 3 : 0);
+    if (step > 0)
+      std::memmove(this->AlongJ, this->AlongJ + 64, 3 * 64 * sizeof(double));
+    else
+      std::memmove(this->AlongJ + 64, this->AlongJ, 3 * 64 * sizeof(double));
+    return step > 0 ? 3 : 0;
   }
-  /// Computes the control points of the layers held (CentralAlongK) into out, and keeps them
-  /// as those of cell (ci, cj, ck) of source.
-  void Finish(const void* source, int ci, int cj, int ck, double beta, bool limitData, double* out)
+  /// The passes of layers c0 <= c < c1 and along k into out; keeps them as cell (ci, cj, ck)'s.
+  void Finish(const void* source, int ci, int cj, int ck, double beta, bool limitData, int c0,
+    int c1, double* out)
   {
-    const double* const alongJ[4] = { this->AlongJ[this->Slot(0)], this->AlongJ[this->Slot(1)],
-      this->AlongJ[this->Slot(2)], this->AlongJ[this->Slot(3)] };
-    CentralAlongK(beta, limitData, alongJ, out);
+    CentralPasses(beta, limitData, this->Window, this->AlongI, this->AlongJ, c0, c1, out);
     this->Source = source;
     this->Cell[0] = ci;
     this->Cell[1] = cj;
@@ -278,17 +265,12 @@ inline void CellControlPoints(const double* window, const uint8_t* valid, int nc
     }
   };
   // Every node valid (a cell away from the grid's boundary and blanking), four channels, the
-  // geometry not limited: each row's tangents are central (CentralRow), layer by layer along
-  // k, then along k.
+  // geometry not limited: each row's tangents are central (CentralPasses).
   if (nc == 4 && std::all_of(valid, valid + 64, [](uint8_t f) { return f != 0; }) &&
     !(limitChannel && (limitChannel[0] || limitChannel[1] || limitChannel[2])))
   {
-    const bool limitData = limitChannel && limitChannel[3];
     double alongI[64 * 4], alongJ[64 * 4];
-    for (int c = 0; c < 4; ++c)
-      CentralLayer(beta, limitData, window + 64 * c, alongI + 64 * c, alongJ + 64 * c);
-    const double* const layers[4] = { alongJ, alongJ + 64, alongJ + 128, alongJ + 192 };
-    CentralAlongK(beta, limitData, layers, out);
+    CentralPasses(beta, limitChannel && limitChannel[3], window, alongI, alongJ, 0, 4, out);
     return;
   }
   // Pass 1 along i: rows (b, c) of the window; pass 2 along j; pass 3 along k.

@@ -348,45 +348,33 @@ bool vtkBezierVolumeGridNodes::CellControlPoints(int ci, int cj, int ck, double 
     const vtkIdType sj = dims[0], sk = static_cast<vtkIdType>(dims[0]) * dims[1];
     const vtkIdType first = this->NodeId(ci - 1, cj - 1, ck - 1);
     const uint8_t* nodeValid = this->NodeValid.data();
-    // Node layer c of the window (16 nodes) into slot; false if one is not valid.
-    auto gather = [&](int c, int slot)
+    // Node layer c of the window (16 nodes); false if one is not valid.
+    auto gather = [&](int c)
     {
-      double* layer = cache.Window[slot];
       for (int b = 0; b < 4; ++b)
         for (int a = 0; a < 4; ++a)
         {
           const vtkIdType p = first + a + sj * b + sk * c;
           if (!nodeValid[p])
             return false;
-          readNode(p, layer + 4 * (a + 4 * b));
+          readNode(p, cache.Window + 4 * (a + 4 * b + 16 * c));
         }
       return true;
     };
-    int step = 0;
+    int step = 0, c0 = 0, c1 = 4;
     if (cache.NextAlongK(this, ci, cj, ck, beta, limitData, step))
     {
       // Three layers kept (the cell before had all its nodes valid): the new one alone.
-      const int slot = cache.Turn(step);
-      if (!gather(step > 0 ? 3 : 0, slot))
+      c0 = cache.Move(step);
+      c1 = c0 + 1;
+    }
+    for (int c = c0; c < c1; ++c)
+      if (!gather(c))
       {
         cache.Reset();
         return; // not the interior path: CellControlPoints below
       }
-      bv::CentralLayer(beta, limitData, cache.Window[slot], cache.AlongI[slot], cache.AlongJ[slot]);
-    }
-    else
-    {
-      cache.Ring = 0;
-      for (int c = 0; c < 4; ++c)
-        if (!gather(c, c))
-        {
-          cache.Reset();
-          return;
-        }
-      for (int c = 0; c < 4; ++c)
-        bv::CentralLayer(beta, limitData, cache.Window[c], cache.AlongI[c], cache.AlongJ[c]);
-    }
-    cache.Finish(this, ci, cj, ck, beta, limitData, out);
+    cache.Finish(this, ci, cj, ck, beta, limitData, c0, c1, out);
     done = true;
   };
   // (An invalid corner is an invalid window node: CellControlPoints then says so.)
