@@ -90,7 +90,7 @@ inline void SegmentBezier(
  * The passes of CellControlPoints' interior path (every node valid, four channels; only the
  * fourth, the data, limited with limitData) on tensors [(a + 4b + 16c) * 4 + ch]: along i
  * (window to alongI) and along j (alongI to alongJ) on the node layers c0 <= c < c1 along k,
- * which depend on those layers alone; then, with out, along k (alongJ to the control points).
+ * which depend on those layers alone; then along k, all of alongJ to the control points out.
  */
 inline void CentralPasses(double beta, bool limitData, const double* window, double* alongI,
   double* alongJ, int c0, int c1, double* out)
@@ -142,26 +142,28 @@ inline void CentralPasses(double beta, bool limitData, const double* window, dou
   for (int c = c0; c < c1; ++c)
     for (int A = 0; A < 4; ++A)
       central(alongI, alongJ, A + 16 * c, 4);
-  if (out)
-    for (int B = 0; B < 4; ++B)
-      for (int A = 0; A < 4; ++A)
-        central(alongJ, out, A + 4 * B, 16);
+  for (int B = 0; B < 4; ++B)
+    for (int A = 0; A < 4; ++A)
+      central(alongJ, out, A + 4 * B, 16);
 }
 
 /**
  * CellControlPoints' interior path kept from cell to cell: the passes along i and j of each
- * node layer along k depend on that layer alone, so a cell next to the one before along k
- * (the mapper's visibility order goes that way for most cells in many views) moves three of
- * its four layers after those passes along by one and gathers and computes only the new
+ * node layer along k depend on that layer alone, so a cell next to the kept one along k (the
+ * mapper's visibility order goes that way for most cells in many views) keeps three of the
+ * four layers of the pass along j, moved along by one, and gathers and computes only its new
  * layer: a quarter of the window and of the passes along i and j, all of the pass along k, the
  * same bits.
  */
 struct ControlPointCache
 {
-  double Window[64 * 4];        ///< the node window (after a move along k, only its new layer)
-  double AlongI[64 * 4];        ///< the pass along i (likewise)
-  double AlongJ[64 * 4];        ///< the pass along j, all four layers
-  const void* Source = nullptr; ///< the grid of the kept cell; null: none kept
+  /// The node window and its pass along i: after a move along k only the new layer is
+  /// current (the other three are stale and never read).
+  double Window[64 * 4];
+  double AlongI[64 * 4];
+  double AlongJ[64 * 4]; ///< the pass along j, all four layers current
+  const void* Source =
+    nullptr; ///< the nodes (vtkBezierVolumeGridNodes) of the kept cell; null: none
   int Cell[3] = { 0, 0, 0 };
   double Beta = 0.0;
   bool LimitData = false;
@@ -269,8 +271,7 @@ inline void CellControlPoints(const double* window, const uint8_t* valid, int nc
   if (nc == 4 && std::all_of(valid, valid + 64, [](uint8_t f) { return f != 0; }) &&
     !(limitChannel && (limitChannel[0] || limitChannel[1] || limitChannel[2])))
   {
-    double alongI[64 * 4], alongJ[64 * 4];
-    CentralPasses(beta, limitChannel && limitChannel[3], window, alongI, alongJ, 0, 4, out);
+    CentralPasses(beta, limitChannel && limitChannel[3], window, p1, p2, 0, 4, out);
     return;
   }
   // Pass 1 along i: rows (b, c) of the window; pass 2 along j; pass 3 along k.

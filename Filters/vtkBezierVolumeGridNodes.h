@@ -116,12 +116,15 @@ public:
     double* out, std::vector<double>& scratch) const;
 
   /**
-   * The same control points, the same bits, keeping the interior path's node layers in cache
-   * (bvCatmullRom.h): where the cell before was this one's neighbour along k, the three node
-   * layers the two share and their passes along i and j are taken from it, and only a quarter
-   * of the window is read (for a caller that goes from cell to neighbouring cell, as the
-   * mapper's visibility order mostly does along k). Reset the cache whenever the nodes may
-   * have changed (it knows its grid by address only).
+   * The same control points, the same bits, through a cache (bvCatmullRom.h) of the last cell
+   * built through it: where that cell is this one's neighbour along k, the three node layers the
+   * two share, already through the passes along i and j, are reused, and only the new layer's
+   * 16 nodes are read (for a caller that goes from cell to neighbouring cell, as the mapper's
+   * visibility order mostly does along k in many views). Only interior cells (their 4 x 4 x 4
+   * window inside the grid and valid) of directly read float or double nodes without a
+   * limiter on the geometry take it; other calls are the plain one and leave the cache alone
+   * (but for an invalid window, which empties it). Reset the cache whenever the nodes may have
+   * changed (it knows them by address only).
    */
   bool CellControlPoints(int ci, int cj, int ck, double beta, const uint8_t* limitChannel,
     double* out, std::vector<double>& scratch, bv::ControlPointCache& cache) const;

@@ -221,7 +221,8 @@ struct vtkBezierVolumeBlock
   }
 
   /// 64 control points (x, y, z, scalar) of local cell c. False when the cell is skipped.
-  /// With a cache (structured blocks, tricubic), a neighbour of the cell before shares its work.
+  /// With a cache (structured blocks, tricubic), a neighbour along k of the last cell built
+  /// through it reuses three of its node layers.
   bool ControlPoints(vtkIdType c, bool trilinear, double beta, bool limit, double* out,
     std::vector<double>& scratch, bv::ControlPointCache* cache = nullptr) const
   {
@@ -317,7 +318,7 @@ public:
   {
     bv::CellRenderer Renderer;
     std::vector<double> Scratch;
-    bv::ControlPointCache ControlCache; // the last cell's control point tensors (reset a frame)
+    bv::ControlPointCache ControlCache; // the last cached cell's passes (reset each frame)
     uint64_t LastFrame = 0;             // the frame (Frames) that used it last
   };
   std::vector<std::unique_ptr<Worker>> Workers;

@@ -288,7 +288,8 @@ void TestTwoNodes()
 
 // The interior path (every node valid, four channels, unrolled) gives the general path's
 // control points bit for bit (cells across the boundary share control points with it), with
-// and without the limiter on the fourth channel.
+// and without the limiter on the fourth channel; with a geometry channel limited too, the
+// general path's (the interior path leaves such cells to it).
 void TestInteriorPathIsGeneralPath()
 {
   std::mt19937 rng(7);
@@ -307,8 +308,11 @@ void TestInteriorPathIsGeneralPath()
     uint8_t valid[64];
     std::fill(valid, valid + 64, uint8_t(1));
     const double beta = trial % 3 == 0 ? 1.0 : 0.2 + 1.7 * (trial % 7) / 6.0;
-    const uint8_t limit4[4] = { 0, 0, 0, uint8_t(trial % 2) };
-    const uint8_t limit5[5] = { 0, 0, 0, uint8_t(trial % 2), 0 };
+    // Every fifth trial limits a geometry channel too, which the interior path does not do: it
+    // must then leave the cell to the general path.
+    const uint8_t geometry = trial % 5 == 4 ? 1 : 0;
+    const uint8_t limit4[4] = { 0, geometry, 0, uint8_t(trial % 2) };
+    const uint8_t limit5[5] = { 0, geometry, 0, uint8_t(trial % 2), 0 };
     double out4[64 * 4], out5[64 * 5];
     bv::CellControlPoints(window4, valid, 4, beta, limit4, out4); // the interior path
     bv::CellControlPoints(window5, valid, 5, beta, limit5, out5); // the general path

@@ -31,6 +31,7 @@
 #include "bvBernstein.h"
 #include "bvCatmullRom.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <iostream>
@@ -600,74 +601,82 @@ void TestReferencedNodes()
 
 namespace
 {
-// The control points with the cache of the cell before (the mapper's path) are those without it
-// bit for bit, on a walk from cell to cell that goes mostly along k (the cache's three node
-// layers kept), also along i and j, jumps, crosses the grid's boundary and a blanked node's
-// cells (the general path), with and without the data limiter, float and double arrays.
+// The control points through the cache of the last cell (the mapper's path) are those without
+// it bit for bit, on a walk from cell to cell that goes mostly along k (the cache's layers
+// kept), also along i and j, jumps, crosses the grid's boundary and a blanked node's cells (the
+// general path), and now and then changes the tension, the data limiter or the grid (float or
+// double arrays, one cache for all).
 void TestControlPointCache()
 {
   const int d[3] = { 9, 8, 10 };
   const vtkIdType n = static_cast<vtkIdType>(d[0]) * d[1] * d[2];
-  for (int type : { VTK_FLOAT, VTK_DOUBLE })
+  vtkSmartPointer<vtkStructuredGrid> grids[2];
+  vtkSmartPointer<vtkDataArray> scalars[2];
+  vtkBezierVolumeGridNodes nodes[2];
+  for (int g = 0; g < 2; ++g)
   {
-    vtkNew<vtkStructuredGrid> grid;
-    grid->SetDimensions(d[0], d[1], d[2]);
+    const int type = g == 0 ? VTK_FLOAT : VTK_DOUBLE;
+    grids[g] = vtkSmartPointer<vtkStructuredGrid>::New();
+    grids[g]->SetDimensions(d[0], d[1], d[2]);
     vtkNew<vtkPoints> points;
     points->SetDataType(type);
-    vtkSmartPointer<vtkDataArray> scalars;
-    scalars.TakeReference(vtkDataArray::CreateDataArray(type));
-    scalars->SetNumberOfTuples(n);
+    scalars[g].TakeReference(vtkDataArray::CreateDataArray(type));
+    scalars[g]->SetNumberOfTuples(n);
     for (int k = 0; k < d[2]; ++k)
       for (int j = 0; j < d[1]; ++j)
         for (int i = 0; i < d[0]; ++i)
         {
-          points->InsertNextPoint(i + 0.3 * std::sin(0.9 * j + 0.1 * k),
+          points->InsertNextPoint(i + 0.3 * std::sin(0.9 * j + 0.1 * k + g),
             j + 0.2 * std::cos(0.7 * k + i), k + 0.25 * std::sin(0.5 * i * j) + 0.01 * i);
-          scalars->SetTuple1(i + d[0] * (j + static_cast<vtkIdType>(d[1]) * k),
+          scalars[g]->SetTuple1(i + d[0] * (j + static_cast<vtkIdType>(d[1]) * k),
             std::floor(100.0 * Uniform()) - 30.0);
         }
-    grid->SetPoints(points);
-    grid->BlankPoint(4 + d[0] * (3 + d[1] * 6));
-    vtkBezierVolumeGridNodes nodes;
-    CHECK(nodes.InitializeReferences(grid, scalars, 0, nullptr), "nodes initialised");
-    for (int limit : { 0, 1 })
-      for (double beta : { 1.0, 0.7 })
-      {
-        const uint8_t limitChannel[4] = { 0, 0, 0, static_cast<uint8_t>(limit) };
-        bv::ControlPointCache cache;
-        std::vector<double> a(64 * 4), b(64 * 4), scratch;
-        int cell[3] = { 3, 3, 0 };
-        int steps = 0, alongK = 0, mismatches = 0;
-        for (int walk = 0; walk < 3000; ++walk)
-        {
-          const double r = Uniform();
-          const int axis = r < 0.7 ? 2 : r < 0.8 ? 0 : r < 0.9 ? 1 : -1;
-          if (axis < 0)
-            for (int x = 0; x < 3; ++x)
-              cell[x] = static_cast<int>(Uniform() * (d[x] - 1)) % (d[x] - 1);
-          else
-          {
-            const int step = Uniform() < 0.5 ? -1 : 1;
-            cell[axis] = std::min(std::max(cell[axis] + step, 0), d[axis] - 2);
-          }
-          int side = 0;
-          alongK += cache.NextAlongK(&nodes, cell[0], cell[1], cell[2], beta, limit != 0, side);
-          std::fill(a.begin(), a.end(), -1.0);
-          std::fill(b.begin(), b.end(), -2.0);
-          const bool va = nodes.CellControlPoints(
-            cell[0], cell[1], cell[2], beta, limitChannel, a.data(), scratch, cache);
-          const bool vb = nodes.CellControlPoints(
-            cell[0], cell[1], cell[2], beta, limitChannel, b.data(), scratch);
-          ++steps;
-          if (va != vb || (va && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) != 0))
-            ++mismatches;
-        }
-        CHECK(mismatches == 0,
-          mismatches << " of " << steps << " cells differ with the cache (type " << type
-                     << ", limit " << limit << ", beta " << beta << ")");
-        CHECK(alongK > steps / 6, "the walk took the kept layers " << alongK << " times");
-      }
+    grids[g]->SetPoints(points);
+    grids[g]->BlankPoint(4 + d[0] * (3 + d[1] * (6 - g)));
+    CHECK(nodes[g].InitializeReferences(grids[g], scalars[g], 0, nullptr), "nodes initialised");
   }
+  bv::ControlPointCache cache;
+  std::vector<double> a(64 * 4), b(64 * 4), scratch;
+  int cell[3] = { 3, 3, 0 }, grid = 0, limit = 0, steps = 0, kept = 0, mismatches = 0;
+  double beta = 1.0;
+  for (int walk = 0; walk < 12000; ++walk)
+  {
+    if (Uniform() < 0.02)
+      grid = 1 - grid;
+    if (Uniform() < 0.02)
+      limit = 1 - limit;
+    if (Uniform() < 0.02)
+      beta = beta == 1.0 ? 0.7 : 1.0;
+    const double r = Uniform();
+    const int axis = r < 0.7 ? 2 : r < 0.8 ? 0 : r < 0.9 ? 1 : -1;
+    if (axis < 0)
+      for (int x = 0; x < 3; ++x)
+        cell[x] = static_cast<int>(Uniform() * (d[x] - 1)) % (d[x] - 1);
+    else
+    {
+      const int step = Uniform() < 0.5 ? -1 : 1;
+      cell[axis] = std::min(std::max(cell[axis] + step, 0), d[axis] - 2);
+    }
+    const uint8_t limitChannel[4] = { 0, 0, 0, static_cast<uint8_t>(limit) };
+    int side = 0;
+    bool interior = true;
+    for (int x = 0; x < 3; ++x)
+      interior = interior && cell[x] >= 1 && cell[x] + 2 < d[x];
+    if (interior &&
+      cache.NextAlongK(&nodes[grid], cell[0], cell[1], cell[2], beta, limit != 0, side))
+      ++kept;
+    std::fill(a.begin(), a.end(), -1.0);
+    std::fill(b.begin(), b.end(), -2.0);
+    const bool va = nodes[grid].CellControlPoints(
+      cell[0], cell[1], cell[2], beta, limitChannel, a.data(), scratch, cache);
+    const bool vb = nodes[grid].CellControlPoints(
+      cell[0], cell[1], cell[2], beta, limitChannel, b.data(), scratch);
+    ++steps;
+    if (va != vb || (va && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) != 0))
+      ++mismatches;
+  }
+  CHECK(mismatches == 0, mismatches << " of " << steps << " cells differ with the cache");
+  CHECK(kept > steps / 10, "interior cells after their neighbour along k: " << kept);
 }
 } // namespace
 
