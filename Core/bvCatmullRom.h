@@ -86,6 +86,13 @@ inline void SegmentBezier(
   out[3] = v[2];
 }
 
+/// Whether limitChannel (may be null) limits a geometry channel (0-2), which the interior
+/// path of CellControlPoints does not do: such cells take the general path.
+inline bool LimitsGeometry(const uint8_t* limitChannel)
+{
+  return limitChannel && (limitChannel[0] != 0 || limitChannel[1] != 0 || limitChannel[2] != 0);
+}
+
 /**
  * The passes of CellControlPoints' interior path (every node valid, four channels; only the
  * fourth, the data, limited with limitData) on tensors [(a + 4b + 16c) * 4 + ch]: along i
@@ -269,7 +276,7 @@ inline void CellControlPoints(const double* window, const uint8_t* valid, int nc
   // Every node valid (a cell away from the grid's boundary and blanking), four channels, the
   // geometry not limited: each row's tangents are central (CentralPasses).
   if (nc == 4 && std::all_of(valid, valid + 64, [](uint8_t f) { return f != 0; }) &&
-    !(limitChannel && (limitChannel[0] || limitChannel[1] || limitChannel[2])))
+    !LimitsGeometry(limitChannel))
   {
     CentralPasses(beta, limitChannel && limitChannel[3], window, p1, p2, 0, 4, out);
     return;

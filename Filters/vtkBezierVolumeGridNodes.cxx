@@ -336,10 +336,6 @@ bool vtkBezierVolumeGridNodes::CellControlPoints(int ci, int cj, int ck, double 
   bv::ControlPointCache& cache) const
 {
   const int* dims = this->Dimensions;
-  const bool interior =
-    ci >= 1 && cj >= 1 && ck >= 1 && ci + 2 < dims[0] && cj + 2 < dims[1] && ck + 2 < dims[2];
-  const bool limitGeometry =
-    limitChannel && (limitChannel[0] != 0 || limitChannel[1] != 0 || limitChannel[2] != 0);
   const bool limitData = limitChannel && limitChannel[3] != 0;
   bool done = false;
   // The interior path on directly read nodes (the mapper's input), as CellControlPoints takes it.
@@ -378,7 +374,8 @@ bool vtkBezierVolumeGridNodes::CellControlPoints(int ci, int cj, int ck, double 
     done = true;
   };
   // (An invalid corner is an invalid window node: CellControlPoints then says so.)
-  if (interior && !limitGeometry && this->WithDirectNodes(central) && done)
+  if (this->WindowInGrid(ci, cj, ck) && !bv::LimitsGeometry(limitChannel) &&
+    this->WithDirectNodes(central) && done)
     return true;
   return this->CellControlPoints(ci, cj, ck, beta, limitChannel, out, scratch);
 }
@@ -388,7 +385,7 @@ bool vtkBezierVolumeGridNodes::CellControlPoints(int ci, int cj, int ck, double 
 {
   const int nc = this->NumberOfChannels;
   const int* dims = this->Dimensions;
-  if (ci >= 1 && cj >= 1 && ck >= 1 && ci + 2 < dims[0] && cj + 2 < dims[1] && ck + 2 < dims[2])
+  if (this->WindowInGrid(ci, cj, ck))
   {
     // A cell whose 4 x 4 x 4 window lies inside the grid (nearly all): the nodes by their ids
     // from the window's first one, without the bounds tests of the general path (the same

@@ -221,6 +221,13 @@ private:
   template <typename Function>
   bool WithDirectNodes(Function&& f) const;
 
+  /// Whether the 4 x 4 x 4 node window of cell (ci, cj, ck) lies inside the grid.
+  bool WindowInGrid(int ci, int cj, int ck) const
+  {
+    const int* d = this->Dimensions;
+    return ci >= 1 && cj >= 1 && ck >= 1 && ci + 2 < d[0] && cj + 2 < d[1] && ck + 2 < d[2];
+  }
+
   vtkIdType NodeId(int i, int j, int k) const
   {
     return i +
