@@ -285,6 +285,48 @@ inline void TrilinearToCubic(const double* corners, int nc, double* out)
     }
 }
 
+/**
+ * One channel of a bicubic Bezier patch in the power basis, for evaluation at many points:
+ * Set takes its 16 Bernstein coefficients c[a + 4 b] (a along u), At evaluates
+ * sum c[a + 4 b] B_a(u) B_b(v) by Horner's rule in u for each power of v, then in v (15
+ * multiply-adds). The change of basis is exact in exact arithmetic (B_0..B_3 in powers of t:
+ * 1, 3 (c1 - c0), 3 (c0 - 2 c1 + c2), c3 - c0 + 3 (c1 - c2)); in floating point the values agree
+ * with the Bernstein form within a few ulps of the coefficients' magnitude on [0, 1]^2.
+ */
+struct CubicPatchPowers
+{
+  double P[16]; ///< coefficient of u^i v^j at i + 4 j
+
+  void Set(const double c[16])
+  {
+    double q[16]; // powers of u, Bernstein in v
+    for (int b = 0; b < 4; ++b)
+      ToPowers(c + 4 * b, 1, q + 4 * b, 1);
+    for (int i = 0; i < 4; ++i)
+      ToPowers(q + i, 4, this->P + i, 4);
+  }
+
+  double At(double u, double v) const
+  {
+    const double* p = this->P;
+    const double r0 = ((p[3] * u + p[2]) * u + p[1]) * u + p[0];
+    const double r1 = ((p[7] * u + p[6]) * u + p[5]) * u + p[4];
+    const double r2 = ((p[11] * u + p[10]) * u + p[9]) * u + p[8];
+    const double r3 = ((p[15] * u + p[14]) * u + p[13]) * u + p[12];
+    return ((r3 * v + r2) * v + r1) * v + r0;
+  }
+
+private:
+  static void ToPowers(const double* c, int sc, double* p, int sp)
+  {
+    const double c0 = c[0], c1 = c[sc], c2 = c[2 * sc], c3 = c[3 * sc];
+    p[0] = c0;
+    p[sp] = 3.0 * (c1 - c0);
+    p[2 * sp] = 3.0 * ((c0 + c2) - 2.0 * c1);
+    p[3 * sp] = (c3 - c0) + 3.0 * (c1 - c2);
+  }
+};
+
 } // namespace bv
 
 #endif

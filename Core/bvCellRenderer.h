@@ -969,8 +969,10 @@ public:
     // Faces of one quad each, found at once (QuadFaces) where the sheets take one step across
     // (a cell whose sheets need more, of looser tolerances, rarely has them: not tested) and no
     // chord is NaN (a face's edge would then take the cap, EdgeSteps).
+    bool quadData = false; // and their data linear (QuadFaces)
     const bool quadFaces = this->FindQuadFaces && settings.AdaptiveSteps && allInFront && nu == 1 &&
-      nv == 1 && !std::isnan(chords) && QuadFaces(oc, rows, tf, range, faceDepth, scale, w1 / w0);
+      nv == 1 && !std::isnan(chords) &&
+      QuadFaces(oc, rows, tf, range, faceDepth, scale, w1 / w0, quadData);
     this->QuadCells += quadFaces ? 1 : 0;
     // Faces not found one quad read the chords of their rows.
     if (!quadFaces)
@@ -1056,10 +1058,10 @@ public:
         : UnknownFace;
       if (settings.Opacity == OpacityMode::PerLayer)
         this->RenderFace(frame, tf, oc, rows, n, index, scale, maxSteps, allInFront, faceRange,
-          faceDepth, quadFaces, box, shareIn, id, faceFragment(std::true_type{}));
+          faceDepth, quadFaces, quadData, box, shareIn, id, faceFragment(std::true_type{}));
       else
         this->RenderFace(frame, tf, oc, rows, n, index, scale, maxSteps, allInFront, faceRange,
-          faceDepth, quadFaces, box, shareIn, id, faceFragment(std::false_type{}));
+          faceDepth, quadFaces, quadData, box, shareIn, id, faceFragment(std::false_type{}));
     }
     // A cell that is not convex along a pixel's ray (the paper's torus: a quarter turn per
     // cell) has four face hits there: in, out, in again, out. The gap between the second and
@@ -1611,15 +1613,20 @@ private:
   /// 67.3 / 71.0 dB, 0.02 px 68.7 / 71.6 dB; one step per pixel 69.4 / 72.1 dB; the blunt fin's
   /// frame costs 5.81 / 5.87 / 6.07 G instructions, 6.8 G at one step per pixel).
   static constexpr double FacePixelTolerance = 0.05;
-  /// ... within this fraction of the transfer function's range of its data (the faces and
-  /// their edges; the sheets take SheetDataTolerance), ... (1/2048 before the depth term, whose
-  /// job it did as a side effect: at 1/1024 without it the twisted ring of the robustness test
-  /// fell to 49.8 / 40.7 dB; with it 53.2 / 42.2, combustor -4%, the accuracy scenes within
-  /// -0.3 dB, the torus +0.7 dB) ...
-  static constexpr double DataTolerance = 1.0 / 1024.0;
-  /// The cell's sheets and their u, v steps keep their data within this larger fraction: a
-  /// segment's data error shifts its colour and opacity, a face's its entry or exit too (the
-  /// faces keep DataTolerance). Measured at 512^2 against the reference, Step Scale 1, from
+  /// The faces' lattices follow their shape alone (FaceFlatness has no data term). A face
+  /// whose lattice keeps the chords of its data within this fraction of the transfer
+  /// function's range interpolates its data between its vertices; the others evaluate their
+  /// data patch at each fragment's parameters (RenderFace). (Before, the data term refined the
+  /// lattice to this tolerance: it decided 80% of the combustor's face directions. Without it
+  /// the combustor's frame is 14% shorter, the warped 32^3 grid's 1% longer (the depth term's
+  /// extinction found more often); against the reference at 512^2 the combustor 62.1 -> 62.7
+  /// dB, the blunt fin 67.7 -> 68.1 dB, the LOx post the same bits, the accuracy test's torus
+  /// and warped grid within 0.1 dB, the robustness test's twisted ring 53.2 / 42.2 -> 53.0 /
+  /// 41.8 dB.)
+  static constexpr double FaceDataTolerance = 1.0 / 1024.0;
+  /// The cell's sheets and their u, v steps keep their data within this fraction of the
+  /// transfer function's range: a segment's data error shifts its colour and opacity.
+  /// Measured at 512^2 against the reference, Step Scale 1, from
   /// 1/2048: torus / warped 16^3 / blunt fin / combustor Tricubic 67.3 / 64.6 / 71.0 / 64.7 ->
   /// 66.3 / 63.1 / 69.1 / 63.5 dB, largest errors the same; one steady frame -8% / -25%
   /// instructions on the blunt fin / combustor (1/512 for the faces too cost the robustness
@@ -1663,6 +1670,13 @@ private:
     return std::max({ geometry, data, perspective });
   }
 
+  /// Steps along a direction that keep the chords of a face's data within FaceDataTolerance of
+  /// the range (Flatness's data term), from the largest second difference dcurv.
+  static double FaceDataSteps(double dcurv, double range)
+  {
+    return range > 0.0 ? std::sqrt(0.75 * dcurv / (FaceDataTolerance * range)) : 0.0;
+  }
+
   /**
    * The faces' view-depth tolerance per unit of extinction: an error e in the depth of a face
    * changes the length of the ray's segment next to it by at most e x the frame's largest ray
@@ -1685,7 +1699,8 @@ private:
   }
 
   /**
-   * The steps of a face's direction (Flatness) that also keep its chords within the view-depth
+   * The steps of a face's direction (Flatness by its shape alone: the data are evaluated at
+   * the fragments, RenderFace) that also keep its chords within the view-depth
    * tolerance of the surface (ddepth: the largest second difference, and 3 x twist, of its
    * control points' view depth): depthScale (FaceDepthScale, 0 for none) over the extinction
    * of the ray's segments next to the face. That is at most the table's largest (kmax); only
@@ -1695,10 +1710,10 @@ private:
    * SheetsPerDataRange).
    */
   template <typename Extinction>
-  static double FaceFlatness(double curv, double dcurv, double ddepth, double wRatio, double range,
+  static double FaceFlatness(double curv, double ddepth, double wRatio, double range,
     float depthScale, double kmax, Extinction&& extinction)
   {
-    const double f = Flatness(curv, dcurv, wRatio, range, FacePixelTolerance, DataTolerance);
+    const double f = Flatness(curv, 0.0, wRatio, range, FacePixelTolerance);
     if (!(depthScale > 0.f) || !(ddepth > 0.0))
       return f;
     const double perExtinction = 0.75 * ddepth / depthScale; // squared steps per extinction
@@ -1770,17 +1785,22 @@ private:
    * front of the near plane (range >= 0): one step in both directions and along each edge.
    * What a face's and an edge's counts grow with (FaceFlatness, growing with each argument),
    * taken here over all six faces, bounds theirs: the largest second differences of the faces'
-   * rows in screen pixels and data (ControlRows) and view depth (DepthDifference, symmetric),
+   * rows in screen pixels (ControlRows) and view depth (DepthDifference, symmetric),
    * the largest twist terms of the faces' nets (TwistTerms, the same bits in a face's canonical
    * net), the clip w ratio of all 64 points (wRatio) and the extinction of all their data. Each
    * value is the face's own arithmetic (values that are not numbers dropped alike by the
    * maxima), so the faces skip their analysis with the same result; a face between two cells is
    * the same quad from either. On the warped 64^3 grid at 512^2, 97% of the cells. False says
    * nothing (the faces then take their own counts): a test of part of the maxima may end it.
+   * Where true, linearData tells whether the data of every face are within FaceDataTolerance
+   * at one step (the maxima of its rows' and twists' data terms over the six faces, which bound
+   * each face's own: RenderFace then interpolates them between the corners without its own
+   * test).
    */
   static bool QuadFaces(const double* oc, const ControlRows& rows, const TransferFunctionTable& tf,
-    double range, float depth, double scale, double wRatio)
+    double range, float depth, double scale, double wRatio, bool& linearData)
   {
+    linearData = false;
     if (!(range >= 0.0))
       return false;
     // FaceFlatness grows with each argument (and is at least Flatness): the maxima over a part
@@ -1804,12 +1824,12 @@ private:
     auto flat = [&]()
     {
       return scale *
-        FaceFlatness(std::sqrt(curv), dcurv, ddepth, wRatio, range, depth, tf.GetMaxExtinction(),
-          extinction) <=
+        FaceFlatness(
+          std::sqrt(curv), ddepth, wRatio, range, depth, tf.GetMaxExtinction(), extinction) <=
         1.0;
     };
-    // First the cell's 12 edges, screen and data only (no extinction): most cells that are not
-    // all quads end there.
+    // First the cell's 12 edges, screen only (no extinction): most cells that are not all quads
+    // end there.
     for (int axis = 0; axis < 3; ++axis)
     {
       int st[3];
@@ -1819,12 +1839,9 @@ private:
         {
           const int first = j * st[1] + k * st[2];
           curv = std::max(curv, rows.Curv[axis][first]);
-          dcurv = std::max(dcurv, rows.DataCurv[axis][first]);
         }
     }
-    if (!(scale *
-            Flatness(std::sqrt(curv), dcurv, wRatio, range, FacePixelTolerance, DataTolerance) <=
-          1.0))
+    if (!(scale * Flatness(std::sqrt(curv), 0.0, wRatio, range, FacePixelTolerance) <= 1.0))
       return false;
     for (int axis = 0; axis < 3; ++axis)
     {
@@ -1863,7 +1880,10 @@ private:
             ddepth = std::max(ddepth, t);
           }
     }
-    return flat();
+    if (!flat())
+      return false;
+    linearData = scale * FaceDataSteps(dcurv, range) <= 1.0;
+    return true;
   }
 
   /**
@@ -1877,8 +1897,8 @@ private:
    * faces of a cell meeting at an edge may tessellate it differently (a sliver between their
    * chords, rays through which miss an entry or an exit; at one step per pixel it is far below
    * a pixel). With flatness the lattice takes fewer steps where the face is flat (its rows'
-   * second differences and twists in screen position, data and view depth: FaceFlatness;
-   * depth, FaceDepthScale, 0 for no depth term), and each edge its own count from its
+   * second differences and twists in screen position and view depth: FaceFlatness; depth,
+   * FaceDepthScale, 0 for no depth term), and each edge its own count from its
    * four control points alone, with what the whole frame shares (EdgeSteps): the edge's vertices
    * are then the same bit for bit in every face meeting there, in this cell and its neighbours, and
    * strips stitch them to the lattice's inner vertices (ZipEdge), so the cell's faces are
@@ -1887,7 +1907,10 @@ private:
    * pixels of chord error; counts per cell along each axis make a cell's edges agree but not a face
    * shared by two cells, and a face seen edge-on turns any difference of its two tessellations into
    * a large one in depth: 45 pixels in 3364 off by up to 8%.) A flat face whose edges are single
-   * chords is one quad.
+   * chords is one quad. The vertices carry their parameters on the canonical net (SetParams)
+   * instead of their data: each fragment's data is the face's patch (CubicPatchPowers) at its
+   * interpolated parameters, the same bits from either cell, so a face's data do not refine its
+   * lattice.
    * A lattice of more than TileSteps steps along a direction (in front of the near plane) is
    * tessellated in tiles, and tiles whose
    * piece of the face lies outside box (by its control points' convex hull) are skipped.
@@ -1896,8 +1919,8 @@ private:
   template <typename Fragment>
   void RenderFace(const Frame& frame, const TransferFunctionTable& tf, const double* oc,
     const ControlRows& rows, int axis, int index, double scale, int maxSteps, bool allInFront,
-    double range, float depth, bool quad, const PixelRect& box, const PixelRect* shareIn,
-    int64_t faceId, Fragment&& fragment)
+    double range, float depth, bool quad, bool quadData, const PixelRect& box,
+    const PixelRect* shareIn, int64_t faceId, Fragment&& fragment)
   {
     // A face its cell found one quad (quad, flatness), kept by id or not kept, is its four
     // corners' quad (FaceTile): of its net it needs the corners only. A face kept by its net
@@ -1911,7 +1934,8 @@ private:
     const int base = index * stride[axis], strideA = stride[axis == 0 ? 1 : 0],
               strideB = stride[axis == 2 ? 1 : 2];
     int net[16];
-    ForNet(cornersOnly, [&](int i) { net[i] = base + (i % 4) * strideA + (i / 4) * strideB; });
+    auto netPoint = [&](int i) { net[i] = base + (i % 4) * strideA + (i / 4) * strideB; };
+    ForNet(cornersOnly, netPoint);
     // A face its cells named (faceId >= 0) is kept whatever its size and found by its id,
     // before anything of it is computed (SharedById); a face with no second cell is not kept.
     FaceIdKey idKey;
@@ -1981,8 +2005,8 @@ private:
         b12 = c12;
       }
     }
-    // The canonical net (its corners alone where they do: the symmetries map corners to
-    // corners).
+    // The canonical net: its points' indices into oc, and their channels (the corners' alone
+    // where they do: the symmetries map corners to corners).
     int best[16];
     double cnet[16][NF];
     auto canonical = [&](int i)
@@ -1992,6 +2016,43 @@ private:
         cnet[i][ch] = oc[NC * best[i] + ch];
     };
     ForNet(cornersOnly, canonical);
+    // The indices of the whole net where only its corners were taken (their channels stay
+    // unread).
+    auto wholeNet = [&]()
+    {
+      if (!cornersOnly)
+        return;
+      for (int i = 0; i < 16; ++i)
+        netPoint(i);
+      for (int i = 0; i < 16; ++i)
+        best[i] = net[FaceSymmetry.At[bestSym][i]];
+    };
+    // The rows of the canonical net along each direction (j = 0..3; the edges are j = 0, 3)
+    // as indices into oc with the axis and first point of the cell's row (ControlRows), and
+    // the twist terms of its 9 quads (TwistTerms).
+    auto forRows = [&](auto&& f)
+    {
+      for (int dir = 0; dir < 2; ++dir)
+        for (int j = 0; j < 4; ++j)
+        {
+          int q[4];
+          for (int i = 0; i < 4; ++i)
+            q[i] = best[dir == 0 ? i + 4 * j : j + 4 * i];
+          const int step = std::abs(q[1] - q[0]);
+          f(dir, j, q, step == 1 ? 0 : (step == 4 ? 1 : 2), std::min(q[0], q[3]));
+        }
+    };
+    auto forTwists = [&](auto&& f)
+    {
+      for (int b = 0; b < 3; ++b)
+        for (int a = 0; a < 3; ++a)
+        {
+          double t2, d, t;
+          TwistTerms(oc + NC * best[a + 4 * b], oc + NC * best[a + 1 + 4 * b],
+            oc + NC * best[a + 4 * b + 4], oc + NC * best[a + 5 + 4 * b], t2, d, t);
+          f(t2, d, t);
+        }
+    };
     // The neighbour may have kept this face: its key is the canonical net and what decides the
     // step counts, so they are only computed for a face not found.
     SharedFaces::Key key;
@@ -2012,44 +2073,53 @@ private:
     bool zipped = flatness;
     int edgeSteps[4] = { 1, 1, 1, 1 }; // the rows j = 0, 3 of each direction are the edges
     int fn[2] = { 1, 1 };
+    // The largest second differences of the face's data along each direction (its rows' and
+    // twists', as in Flatness), for the choice between interpolating them and evaluating them.
+    double dcurv[2] = { 0, 0 };
     if (flatness && quad)
+    {
       zipped = false; // one quad, as the analysis below finds (QuadFaces)
+      if (!quadData)
+      {
+        wholeNet();
+        forRows([&](int dir, int, const int*, int rowAxis, int first)
+          { dcurv[dir] = std::max(dcurv[dir], rows.DataCurv[rowAxis][first]); });
+        forTwists(
+          [&](double, double d, double)
+          {
+            for (double& c : dcurv)
+              c = std::max(c, d);
+          });
+      }
+    }
     else
     {
       const double diag = frame.Diagonal();
-      double len[2] = { 0, 0 }, curv[2] = { 0, 0 }, dcurv[2] = { 0, 0 }, ddepth[2] = { 0, 0 };
+      double len[2] = { 0, 0 }, curv[2] = { 0, 0 }, ddepth[2] = { 0, 0 };
       if (allInFront)
-        for (int dir = 0; dir < 2; ++dir)
-          for (int j = 0; j < 4; ++j)
+        forRows(
+          [&](int dir, int j, const int* q, int rowAxis, int first)
           {
-            int q[4];
             const double* pts[4];
             for (int i = 0; i < 4; ++i)
-            {
-              q[i] = best[dir == 0 ? i + 4 * j : j + 4 * i];
               pts[i] = oc + NC * q[i];
-            }
             // The cell's measures of this row (ControlRows), summed symmetrically: the same bits
             // whichever way the face runs along it (and EdgeSteps sums its legs so too).
-            const int step = std::abs(q[1] - q[0]);
-            const int rowAxis = step == 1 ? 0 : (step == 4 ? 1 : 2);
-            const int first = std::min(q[0], q[3]);
             const double* d = rows.Chord[rowAxis][first];
             len[dir] = std::max(len[dir], (d[0] + d[2]) + d[1]);
             if (!flatness)
-              continue;
-            const double rowCurv = rows.Curv[rowAxis][first],
-                         rowDcurv = rows.DataCurv[rowAxis][first];
+              return;
+            const double rowCurv = rows.Curv[rowAxis][first];
             double rowDdepth = 0.0;
             DepthDifference(pts[0], pts[1], pts[2], rowDdepth);
             DepthDifference(pts[1], pts[2], pts[3], rowDdepth);
             curv[dir] = std::max(curv[dir], rowCurv);
-            dcurv[dir] = std::max(dcurv[dir], rowDcurv);
+            dcurv[dir] = std::max(dcurv[dir], rows.DataCurv[rowAxis][first]);
             ddepth[dir] = std::max(ddepth[dir], rowDdepth);
             if (j == 0 || j == 3)
-              edgeSteps[2 * dir + (j == 3 ? 1 : 0)] = EdgeSteps(
-                pts, d, rowCurv, rowDcurv, rowDdepth, scale, diag, maxSteps, range, tf, depth);
-          }
+              edgeSteps[2 * dir + (j == 3 ? 1 : 0)] =
+                EdgeSteps(pts, d, rowCurv, rowDdepth, scale, diag, maxSteps, range, tf, depth);
+          });
       for (int dir = 0; dir < 2; ++dir)
         fn[dir] = StepCount(
           len[dir] * scale, allInFront ? StepCap(len[dir], diag, maxSteps) : maxSteps, allInFront);
@@ -2070,26 +2140,20 @@ private:
           }
           return faceExtinction;
         };
-        for (int b = 0; b < 3; ++b)
-          for (int a = 0; a < 3; ++a)
+        forTwists(
+          [&](double t2, double d, double t)
           {
-            const double* p00 = oc + NC * best[a + 4 * b];
-            const double* p10 = oc + NC * best[a + 1 + 4 * b];
-            const double* p01 = oc + NC * best[a + 4 * b + 4];
-            const double* p11 = oc + NC * best[a + 5 + 4 * b];
-            double t2, d, t;
-            TwistTerms(p00, p10, p01, p11, t2, d, t);
             for (int dir = 0; dir < 2; ++dir)
             {
               curv[dir] = std::max(curv[dir], t2);
               dcurv[dir] = std::max(dcurv[dir], d);
               ddepth[dir] = std::max(ddepth[dir], t);
             }
-          }
+          });
         for (int dir = 0; dir < 2; ++dir)
           fn[dir] = std::min(fn[dir],
             StepCount(scale *
-                FaceFlatness(std::sqrt(curv[dir]), dcurv[dir], ddepth[dir], w1 / w0, range, depth,
+                FaceFlatness(std::sqrt(curv[dir]), ddepth[dir], w1 / w0, range, depth,
                   tf.GetMaxExtinction(), extinction),
               StepCap(len[dir], diag, maxSteps), true));
         const int edgeMax = *std::max_element(edgeSteps, edgeSteps + 4);
@@ -2114,37 +2178,87 @@ private:
     std::vector<FaceFragment>* keep =
       byId ? &this->SharedById.Begin() : (byNet ? &this->Shared.Begin() : nullptr);
     const size_t keepMax = byId ? this->SharedById.MaxFragments : this->Shared.MaxFragments;
-    auto raster = [&](int x, int y, float d, float s, float wp)
-    {
-      if (keep)
+    // The lattice follows the face's shape alone. Where its steps keep the chords of the data
+    // within FaceDataTolerance (along the edges too), the data are interpolated between its
+    // vertices; elsewhere the vertices carry their parameters (u, v) on the canonical net, and
+    // each fragment takes the data patch at its own: the data of the point of the face within
+    // the chords' tolerance of the pixel's. Its w (channel 5, PerLayer) is then bilinear in
+    // (u, v): constant on a face across w, linear along w on the others. Both from the face
+    // alone, the same in either cell. Without flatness the lattice has one step per pixel.
+    bool params = false;
+    if (flatness)
+      for (int dir = 0; dir < 2; ++dir)
       {
-        if (keep->size() < keepMax)
-          keep->push_back(SharedFaces::Fragment{ x, y, d, s });
-        else
-        {
-          keep->clear(); // too large to keep: its neighbour computes it again
-          keep = nullptr;
-        }
+        const int steps =
+          zipped ? std::min({ fn[dir], edgeSteps[2 * dir], edgeSteps[2 * dir + 1] }) : fn[dir];
+        if (!(scale * FaceDataSteps(quad ? std::max(dcurv[0], dcurv[1]) : dcurv[dir], range) <=
+              steps))
+          params = true;
       }
-      fragment(x, y, d, s, wp);
-    };
-    if (zipped)
+    CubicPatchPowers data;
+    double w00 = 0.0, w10 = 0.0, w01 = 0.0, w11 = 0.0;
+    if (params)
     {
-      // The inner lattice [1, fn - 1]^2, then the four strips between it and the edges.
-      const Tile inner{ 1, fn[0] - 1, 1, fn[1] - 1 };
-      // Untiled, the strips take the inner lattice's vertices from its mesh.
-      const bool untiled = fn[0] <= TileSteps + 2 && fn[1] <= TileSteps + 2;
-      if (untiled)
-        this->FaceTile(frame, cnet, fn, inner.I0, inner.I1, inner.J0, inner.J1, box, raster);
-      else
-        this->TiledPatch(frame, cnet, fn, inner, box, raster);
-      for (int e = 0; e < 4; ++e)
-        this->ZipEdge(frame, cnet, fn, e, edgeSteps[e], untiled, box, raster);
+      wholeNet();
+      double c[16];
+      for (int i = 0; i < 16; ++i)
+        c[i] = oc[NC * best[i] + 4];
+      data.Set(c);
+      w00 = cnet[0][5];
+      w10 = cnet[3][5] - w00;
+      w01 = cnet[12][5] - w00;
+      w11 = cnet[15][5] - cnet[12][5] - w10;
     }
-    else if (!allInFront || (fn[0] <= TileSteps && fn[1] <= TileSteps))
-      this->FaceTile(frame, cnet, fn, 0, fn[0], 0, fn[1], box, raster);
+    // The fragments of either kind of vertex (an instance of each: the test per fragment cost
+    // the rasterizer 6%).
+    auto raster = [&](auto evaluate)
+    {
+      return [&](int x, int y, float d, float s, float wp)
+      {
+        if constexpr (decltype(evaluate)::value)
+        {
+          const float u = s, v = wp;
+          s = static_cast<float>(data.At(u, v));
+          wp = static_cast<float>(w00 + u * w10 + v * (w01 + u * w11));
+        }
+        if (keep)
+        {
+          if (keep->size() < keepMax)
+            keep->push_back(SharedFaces::Fragment{ x, y, d, s });
+          else
+          {
+            keep->clear(); // too large to keep: its neighbour computes it again
+            keep = nullptr;
+          }
+        }
+        fragment(x, y, d, s, wp);
+      };
+    };
+    auto tessellate = [&](auto&& raster)
+    {
+      if (zipped)
+      {
+        // The inner lattice [1, fn - 1]^2, then the four strips between it and the edges.
+        const Tile inner{ 1, fn[0] - 1, 1, fn[1] - 1 };
+        // Untiled, the strips take the inner lattice's vertices from its mesh.
+        const bool untiled = fn[0] <= TileSteps + 2 && fn[1] <= TileSteps + 2;
+        if (untiled)
+          this->FaceTile(
+            frame, cnet, fn, inner.I0, inner.I1, inner.J0, inner.J1, params, box, raster);
+        else
+          this->TiledPatch(frame, cnet, fn, inner, params, box, raster);
+        for (int e = 0; e < 4; ++e)
+          this->ZipEdge(frame, cnet, fn, e, edgeSteps[e], untiled, params, box, raster);
+      }
+      else if (!allInFront || (fn[0] <= TileSteps && fn[1] <= TileSteps))
+        this->FaceTile(frame, cnet, fn, 0, fn[0], 0, fn[1], params, box, raster);
+      else
+        this->TiledPatch(frame, cnet, fn, Tile{ 0, fn[0], 0, fn[1] }, params, box, raster);
+    };
+    if (params)
+      tessellate(raster(std::true_type{}));
     else
-      this->TiledPatch(frame, cnet, fn, Tile{ 0, fn[0], 0, fn[1] }, box, raster);
+      tessellate(raster(std::false_type{}));
     if (keep && byId)
       this->SharedById.Keep(idKey);
     else if (keep)
@@ -2194,9 +2308,9 @@ private:
    * tessellates it alike (its depth tolerance from its own data, FaceFlatness). One step per
    * pixel of the control polygon, or fewer where it is flat, at least 1.
    */
-  static int EdgeSteps(const double* const pts[4], const double d[3], double curv, double dcurv,
-    double ddepth, double scale, double diag, int maxSteps, double range,
-    const TransferFunctionTable& tf, float depthScale)
+  static int EdgeSteps(const double* const pts[4], const double d[3], double curv, double ddepth,
+    double scale, double diag, int maxSteps, double range, const TransferFunctionTable& tf,
+    float depthScale)
   {
     const double len = (d[0] + d[2]) + d[1];
     const double w0 = std::min(std::min(pts[0][2], pts[3][2]), std::min(pts[1][2], pts[2][2]));
@@ -2209,7 +2323,7 @@ private:
     };
     return StepCount(std::min(len * scale,
                        scale *
-                         FaceFlatness(std::sqrt(curv), dcurv, ddepth, w1 / w0, range, depthScale,
+                         FaceFlatness(std::sqrt(curv), ddepth, w1 / w0, range, depthScale,
                            tf.GetMaxExtinction(), extinction)),
       StepCap(len, diag, maxSteps), true);
   }
@@ -2248,7 +2362,7 @@ private:
    */
   template <typename Fragment>
   void ZipEdge(const Frame& frame, const double (*cnet)[NF], const int fn[2], int e, int n,
-    bool innerMesh, const PixelRect& box, Fragment&& fragment)
+    bool innerMesh, bool params, const PixelRect& box, Fragment&& fragment)
   {
     const int dir = e < 2 ? 0 : 1;
     const int m = fn[dir];          // the inner side: parameters 1..m - 1 of m
@@ -2267,6 +2381,11 @@ private:
       double val[NF];
       RowPoint(pts, &this->Bases[0][4 * static_cast<size_t>(i)], val);
       this->Project(frame, val, static_cast<float>(val[5]), outer[i]);
+      // The edge's parameter along the face: a for e = 0, 1 (at b = 0, 3), b for e = 2, 3.
+      if (params && dir == 0)
+        SetParams(outer[i], i, e == 0 ? 0 : 1, n, 1);
+      else if (params)
+        SetParams(outer[i], e == 2 ? 0 : 1, i, 1, n);
     }
     // The inner side: from the inner lattice's mesh (FaceTile over [1, fn - 1]^2), or
     // evaluated as FaceTile evaluates those vertices: row q first, then the point p.
@@ -2288,6 +2407,10 @@ private:
         double val[NF];
         RowPoint(row, &this->Bases[0][dir == 0 ? k : 0], val);
         this->Project(frame, val, static_cast<float>(val[5]), inner[i]);
+        if (params && dir == 0)
+          SetParams(inner[i], i, at, fn[0], fn[1]);
+        else if (params)
+          SetParams(inner[i], at, i, fn[0], fn[1]);
       }
     }
     int i = 0, j = 1;
@@ -2320,7 +2443,7 @@ private:
    */
   template <typename Fragment>
   long long TiledPatch(const Frame& frame, const double (*net)[NF], const int fn[2],
-    const Tile& lattice, const PixelRect& box, Fragment&& fragment)
+    const Tile& lattice, bool params, const PixelRect& box, Fragment&& fragment)
   {
     long long vertices = 0;
     this->TileStack.assign(1, lattice);
@@ -2355,7 +2478,7 @@ private:
         continue;
       if (t.I1 - t.I0 <= TileSteps && t.J1 - t.J0 <= TileSteps)
       {
-        this->FaceTile(frame, net, fn, t.I0, t.I1, t.J0, t.J1, box, fragment);
+        this->FaceTile(frame, net, fn, t.I0, t.I1, t.J0, t.J1, params, box, fragment);
         vertices += static_cast<long long>(this->Mesh.size());
         continue;
       }
@@ -2377,7 +2500,7 @@ private:
    */
   template <typename Fragment>
   void FaceTile(const Frame& frame, const double (*cnet)[NF], const int fn[2], int p0, int p1,
-    int q0, int q1, const PixelRect& box, Fragment&& fragment)
+    int q0, int q1, bool params, const PixelRect& box, Fragment&& fragment)
   {
     if (fn[0] == 1 && fn[1] == 1 && p0 == 0 && p1 == 1 && q0 == 0 && q1 == 1)
     {
@@ -2388,7 +2511,10 @@ private:
       for (int i = 0; i < 4; ++i)
       {
         const double* c = cnet[corners[i]];
-        this->Project(frame, c, static_cast<float>(c[5]), this->Mesh[static_cast<size_t>(i)]);
+        RasterVertex& m = this->Mesh[static_cast<size_t>(i)];
+        this->Project(frame, c, static_cast<float>(c[5]), m);
+        if (params)
+          SetParams(m, i % 2, i / 2, 1, 1);
       }
       RasterizeMesh(this->Mesh.data(), 1, 1, box, fragment);
       return;
@@ -2405,8 +2531,10 @@ private:
       {
         double val[NF];
         RowPoint(row, &this->Bases[0][4 * static_cast<size_t>(p - p0)], val);
-        this->Project(frame, val, static_cast<float>(val[5]),
-          this->Mesh[static_cast<size_t>(q - q0) * np + (p - p0)]);
+        RasterVertex& m = this->Mesh[static_cast<size_t>(q - q0) * np + (p - p0)];
+        this->Project(frame, val, static_cast<float>(val[5]), m);
+        if (params)
+          SetParams(m, p, q, fn[0], fn[1]);
       }
     }
     RasterizeMesh(this->Mesh.data(), p1 - p0, q1 - q0, box, fragment);
@@ -2438,13 +2566,21 @@ private:
       }
       if (nu <= TileSteps && nv <= TileSteps)
       {
-        this->FaceTile(frame, sheet, n, 0, nu, 0, nv, box, sheetFragment(r));
+        this->FaceTile(frame, sheet, n, 0, nu, 0, nv, false, box, sheetFragment(r));
         stats.Samples += static_cast<long long>(this->Mesh.size());
       }
       else
         stats.Samples +=
-          this->TiledPatch(frame, sheet, n, Tile{ 0, nu, 0, nv }, box, sheetFragment(r));
+          this->TiledPatch(frame, sheet, n, Tile{ 0, nu, 0, nv }, false, box, sheetFragment(r));
     }
+  }
+
+  /// A face's vertex carries its parameters on the canonical net, (p / np, q / nq), in place of
+  /// its data and w (RenderFace evaluates the data at each fragment's).
+  static void SetParams(RasterVertex& v, int p, int q, int np, int nq)
+  {
+    v.Value = static_cast<float>(static_cast<double>(p) / np);
+    v.W = static_cast<float>(static_cast<double>(q) / nq);
   }
 
   static void Project(const Frame& frame, const double* val, float wp, RasterVertex& out)

@@ -136,6 +136,47 @@ void TestTrilinearElevation()
   bv::EvaluateSolid(out.data(), 1, u, v, w, &o);
   BV_CHECK_NEAR(o, e, 1e-14, "mixed-degree elevation");
 }
+// The power basis of a bicubic patch (CubicPatchPowers) evaluates as its Bernstein form, at
+// the corners to the coefficients themselves, and a linear function of u and v exactly.
+void TestPatchPowers()
+{
+  for (int trial = 0; trial < 50; ++trial)
+  {
+    double c[16];
+    for (double& x : c)
+      x = bvtest::Uniform(-1, 1);
+    bv::CubicPatchPowers p;
+    p.Set(c);
+    for (int s = 0; s < 40; ++s)
+    {
+      const double u = bvtest::Uniform(0, 1), v = bvtest::Uniform(0, 1);
+      double bu[4], bvv[4], du[4], dv[4];
+      bv::CubicBasis(u, bu, du);
+      bv::CubicBasis(v, bvv, dv);
+      double e = 0.0;
+      for (int b = 0; b < 4; ++b)
+        for (int a = 0; a < 4; ++a)
+          e += bu[a] * bvv[b] * c[a + 4 * b];
+      BV_CHECK_NEAR(p.At(u, v), e, 1e-13, "patch in powers");
+    }
+    BV_CHECK_NEAR(p.At(0, 0), c[0], 1e-15, "patch corner 00");
+    BV_CHECK_NEAR(p.At(1, 0), c[3], 1e-14, "patch corner 10");
+    BV_CHECK_NEAR(p.At(0, 1), c[12], 1e-14, "patch corner 01");
+    BV_CHECK_NEAR(p.At(1, 1), c[15], 1e-13, "patch corner 11");
+  }
+  // f = 2 + 3 u - 5 v: Bernstein coefficients 2 + 3 a / 3 - 5 b / 3.
+  double c[16];
+  for (int b = 0; b < 4; ++b)
+    for (int a = 0; a < 4; ++a)
+      c[a + 4 * b] = 2.0 + a - 5.0 * b / 3.0;
+  bv::CubicPatchPowers p;
+  p.Set(c);
+  for (int s = 0; s <= 8; ++s)
+  {
+    const double u = s / 8.0, v = 1.0 - s / 16.0;
+    BV_CHECK_NEAR(p.At(u, v), 2.0 + 3.0 * u - 5.0 * v, 1e-14, "linear patch");
+  }
+}
 } // namespace
 
 int main()
@@ -143,5 +184,6 @@ int main()
   TestJacobian();
   TestSubdivision();
   TestTrilinearElevation();
+  TestPatchPowers();
   return BV_TEST_RESULT();
 }
