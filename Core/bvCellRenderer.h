@@ -755,6 +755,15 @@ constexpr FaceSymmetryTable MakeFaceSymmetryTable()
 }
 inline constexpr FaceSymmetryTable FaceSymmetry = MakeFaceSymmetryTable();
 
+/// A sheet's fragment (x, y, depth, u, v) of vertices carrying their parameters
+/// (CellRenderer::SetParams), given to fragment with the data of the sheet's patch there.
+template <typename Fragment>
+auto Evaluating(const CubicPatchPowers& data, Fragment&& fragment)
+{
+  return [&data, fragment](int x, int y, float d, float u, float v)
+  { fragment(x, y, d, static_cast<float>(data.At(u, v)), 0.f); };
+}
+
 /**
  * Renders cells into a Frame. One instance per thread; RenderCell writes only the pixels of
  * the rectangle it is given, so threads may share a Frame with disjoint rectangles.
@@ -904,9 +913,10 @@ public:
     // of the curves (Flatness): the count of a direction is the smaller of the two.
     double flat[3] = { screenLen[0] * scale, screenLen[1] * scale, screenLen[2] * scale };
     double w0 = 1e300, w1 = 0.0; // clip w of the control points (adaptive steps)
+    double dcurv[3] = { 0, 0, 0 };
     if (settings.AdaptiveSteps && allInFront)
     {
-      double curv[3] = { 0, 0, 0 }, dcurv[3] = { 0, 0, 0 };
+      double curv[3] = { 0, 0, 0 };
       for (int axis = 0; axis < 3; ++axis)
       {
         int st[3];
@@ -946,11 +956,14 @@ public:
         w1 = std::max(w1, oc[NC * i + 2]);
       }
       // Along w the segments of a ray sample the data: its curvature in every direction counts.
+      // Along u and v the sheets' shape alone: their data are interpolated between the
+      // lattice's vertices where it holds them within SheetDataTolerance, evaluated at the
+      // fragments elsewhere (DirectSheets).
       const double dall = std::max({ dcurv[0], dcurv[1], dcurv[2] });
       for (int axis = 0; axis < 3; ++axis)
       {
         const double f =
-          scale * Flatness(std::sqrt(curv[axis]), axis == 2 ? dall : dcurv[axis], w1 / w0, range);
+          scale * Flatness(std::sqrt(curv[axis]), axis == 2 ? dall : 0.0, w1 / w0, range);
         if (!measured[axis] && !(f <= 1.0))
           measure(axis);
         flat[axis] = measured[axis] ? std::min(screenLen[axis] * scale, f) : f;
@@ -958,6 +971,9 @@ public:
     }
     const int nu = steps(flat[0], screenLen[0]);
     const int nv = steps(flat[1], screenLen[1]);
+    const bool sheetParams = settings.AdaptiveSteps && allInFront &&
+      !(scale * DataSteps(dcurv[0], range, SheetDataTolerance) <= nu &&
+        scale * DataSteps(dcurv[1], range, SheetDataTolerance) <= nv);
     // The sheets cut each ray into its segments: by flatness alone a flat cell would get one
     // segment per ray, so they keep a fraction of one per pixel of the w polygons.
     const double sheets =
@@ -1166,7 +1182,7 @@ public:
     const double direct = (nw - 1) * (320.0 + 80.0 * (nv + 1) + 20.0 * (nu + 1) * (nv + 1));
     const double differences = 4000.0 + 15.0 * (nw - 1) * (nu + 1) * (nv + 1);
     if (tiled || direct < differences)
-      this->DirectSheets(frame, oc, nu, nv, nw, box, stats, sheetFragment);
+      this->DirectSheets(frame, oc, nu, nv, nw, sheetParams, box, stats, sheetFragment);
     else
     {
       double fc[64 * 5];
@@ -1185,8 +1201,26 @@ public:
         stats.Samples += static_cast<long long>(sheetVerts);
         const float wp = static_cast<float>(r) / nw;
         for (size_t i = 0; i < sheetVerts; ++i)
+        {
           this->Project(frame, &this->Sheet[i * 5], wp, this->Mesh[i]);
-        RasterizeMesh(this->Mesh.data(), nu, nv, box, sheetFragment(r));
+          if (sheetParams)
+            SetParams(this->Mesh[i], static_cast<int>(i % (nu + 1)), static_cast<int>(i / (nu + 1)),
+              nu, nv);
+        }
+        if (sheetParams)
+        {
+          // The sheet's data patch: the cell's data curves along w at r / nw.
+          double wb[4], derivative[4], c[16];
+          CubicBasis(static_cast<double>(r) / nw, wb, derivative);
+          for (int i = 0; i < 16; ++i)
+            c[i] = wb[0] * oc[NC * i + 4] + wb[1] * oc[NC * (i + 16) + 4] +
+              wb[2] * oc[NC * (i + 32) + 4] + wb[3] * oc[NC * (i + 48) + 4];
+          CubicPatchPowers data;
+          data.Set(c);
+          RasterizeMesh(this->Mesh.data(), nu, nv, box, Evaluating(data, sheetFragment(r)));
+        }
+        else
+          RasterizeMesh(this->Mesh.data(), nu, nv, box, sheetFragment(r));
       }
     }
     // 8. The last segment of every pixel: to the exit.
@@ -1670,11 +1704,11 @@ private:
     return std::max({ geometry, data, perspective });
   }
 
-  /// Steps along a direction that keep the chords of a face's data within FaceDataTolerance of
-  /// the range (Flatness's data term), from the largest second difference dcurv.
-  static double FaceDataSteps(double dcurv, double range)
+  /// Steps along a direction that keep the chords of its data within tolerance of the range
+  /// (Flatness's data term), from the largest second difference dcurv.
+  static double DataSteps(double dcurv, double range, double tolerance)
   {
-    return range > 0.0 ? std::sqrt(0.75 * dcurv / (FaceDataTolerance * range)) : 0.0;
+    return range > 0.0 ? std::sqrt(0.75 * dcurv / (tolerance * range)) : 0.0;
   }
 
   /**
@@ -1882,7 +1916,7 @@ private:
     }
     if (!flat())
       return false;
-    linearData = scale * FaceDataSteps(dcurv, range) <= 1.0;
+    linearData = scale * DataSteps(dcurv, range, FaceDataTolerance) <= 1.0;
     return true;
   }
 
@@ -2191,7 +2225,9 @@ private:
       {
         const int steps =
           zipped ? std::min({ fn[dir], edgeSteps[2 * dir], edgeSteps[2 * dir + 1] }) : fn[dir];
-        if (!(scale * FaceDataSteps(quad ? std::max(dcurv[0], dcurv[1]) : dcurv[dir], range) <=
+        if (!(scale *
+                DataSteps(
+                  quad ? std::max(dcurv[0], dcurv[1]) : dcurv[dir], range, FaceDataTolerance) <=
               steps))
           params = true;
       }
@@ -2548,7 +2584,7 @@ private:
    * once where it is small (cheaper than the forward differences' set-up).
    */
   template <typename SheetFragment>
-  void DirectSheets(const Frame& frame, const double* oc, int nu, int nv, int nw,
+  void DirectSheets(const Frame& frame, const double* oc, int nu, int nv, int nw, bool params,
     const PixelRect& box, RenderStatistics& stats, SheetFragment&& sheetFragment)
   {
     const int n[2] = { nu, nv };
@@ -2564,19 +2600,34 @@ private:
             wb[2] * oc[NC * (i + 32) + ch] + wb[3] * oc[NC * (i + 48) + ch];
         sheet[i][5] = static_cast<double>(r) / nw;
       }
-      if (nu <= TileSteps && nv <= TileSteps)
+      auto tessellate = [&](auto&& fragment)
       {
-        this->FaceTile(frame, sheet, n, 0, nu, 0, nv, false, box, sheetFragment(r));
-        stats.Samples += static_cast<long long>(this->Mesh.size());
+        if (nu <= TileSteps && nv <= TileSteps)
+        {
+          this->FaceTile(frame, sheet, n, 0, nu, 0, nv, params, box, fragment);
+          stats.Samples += static_cast<long long>(this->Mesh.size());
+        }
+        else
+          stats.Samples +=
+            this->TiledPatch(frame, sheet, n, Tile{ 0, nu, 0, nv }, params, box, fragment);
+      };
+      if (params)
+      {
+        // The vertices carry their (u, v), each fragment takes the sheet's data there.
+        double c[16];
+        for (int i = 0; i < 16; ++i)
+          c[i] = sheet[i][4];
+        CubicPatchPowers data;
+        data.Set(c);
+        tessellate(Evaluating(data, sheetFragment(r)));
       }
       else
-        stats.Samples +=
-          this->TiledPatch(frame, sheet, n, Tile{ 0, nu, 0, nv }, false, box, sheetFragment(r));
+        tessellate(sheetFragment(r));
     }
   }
 
-  /// A face's vertex carries its parameters on the canonical net, (p / np, q / nq), in place of
-  /// its data and w (RenderFace evaluates the data at each fragment's).
+  /// A vertex of a face or a sheet carries its parameters on its net, (p / np, q / nq), in place
+  /// of its data and w (its fragments evaluate the data there: RenderFace, Evaluating).
   static void SetParams(RasterVertex& v, int p, int q, int np, int nq)
   {
     v.Value = static_cast<float>(static_cast<double>(p) / np);

@@ -1036,9 +1036,9 @@ void TestQuadFaces()
 // fragment (the ray's entry and exit have the same data, so a pixel's colour over its opacity
 // is the data at its centre, the ramp's red). Strongly curved data (a lattice by the data alone
 // would take many steps; errors of 0.1 interpolated over the quad) and barely curved ones
-// (within the sheets' tolerance, so the cell's faces are found one quad at once, but not within
-// the faces': 7e-4 interpolated at the centre), in the 8 orientations of the cell's (a, b)
-// net: every pixel within 1e-5 of the closed form.
+// (within the sheets' tolerance but not within the faces': 7e-4 interpolated at the centre), in
+// the 8 orientations of the cell's (a, b) net, with the cell's faces found one quad at once
+// (QuadFaces) and by their own analysis: every pixel within 1e-5 of the closed form.
 void TestFaceData()
 {
   const double x0 = 0.1, side = 0.8, H = 0.5;
@@ -1047,78 +1047,78 @@ void TestFaceData()
   {
     const char* Name;
     double Data[16]; // at (A, B) = A + 4 B of the box's lattice
-    bool Quads;      // the cell's faces found one quad at once (QuadFaces)
   };
   const double e = 0.0012;
   const Case cases[] = {
     { "strongly curved",
-      { 0.1, 0.9, 0.1, 0.9, 0.9, 0.1, 0.9, 0.5, 0.2, 0.8, 0.1, 0.9, 0.9, 0.3, 0.6, 0.1 }, false },
+      { 0.1, 0.9, 0.1, 0.9, 0.9, 0.1, 0.9, 0.5, 0.2, 0.8, 0.1, 0.9, 0.9, 0.3, 0.6, 0.1 } },
     { "barely curved",
       { 0.5, 0.5, 0.5, 0.5, 0.5, 0.5 + e, 0.5 + e, 0.5, 0.5, 0.5 + e, 0.5 + e, 0.5, 0.5, 0.5, 0.5,
-        0.5 },
-      true },
+        0.5 } },
   };
   const bv::TransferFunctionTable tf = Ramp(0.5f, 0.3f);
   for (const Case& c : cases)
-    for (int sym = 0; sym < 8; ++sym)
-    {
-      // Control point (a, b, k) of the cell is the box's lattice point (A, B) of the symmetry;
-      // k runs down where the symmetry reverses the orientation.
-      const bool transpose = (sym & 4) != 0, flipA = (sym & 1) != 0, flipB = (sym & 2) != 0;
-      const bool reversed = transpose != (flipA != flipB);
-      std::vector<double> ctrl(64 * 4);
-      for (int k = 0; k < 4; ++k)
-        for (int b = 0; b < 4; ++b)
-          for (int a = 0; a < 4; ++a)
+    for (int quads = 0; quads < 2; ++quads)
+      for (int sym = 0; sym < 8; ++sym)
+      {
+        // Control point (a, b, k) of the cell is the box's lattice point (A, B) of the symmetry;
+        // k runs down where the symmetry reverses the orientation.
+        const bool transpose = (sym & 4) != 0, flipA = (sym & 1) != 0, flipB = (sym & 2) != 0;
+        const bool reversed = transpose != (flipA != flipB);
+        std::vector<double> ctrl(64 * 4);
+        for (int k = 0; k < 4; ++k)
+          for (int b = 0; b < 4; ++b)
+            for (int a = 0; a < 4; ++a)
+            {
+              int A = transpose ? b : a, B = transpose ? a : b;
+              A = flipA ? 3 - A : A;
+              B = flipB ? 3 - B : B;
+              double* p = &ctrl[4 * (a + 4 * b + 16 * k)];
+              p[0] = x0 + side * A / 3.0;
+              p[1] = x0 + side * B / 3.0;
+              p[2] = H * (reversed ? 3 - k : k) / 3.0;
+              p[3] = c.Data[A + 4 * B];
+            }
+        bv::Frame frame;
+        SetupTopCamera(frame, size, true);
+        bv::RenderSettings settings;
+        settings.Opacity = bv::OpacityMode::None;
+        bv::RenderStatistics stats;
+        bv::CellRenderer renderer;
+        renderer.FindQuadFaces = quads == 1;
+        BV_CHECK(renderer.RenderCell(ctrl.data(), tf, settings, frame, frame.Bounds(), stats),
+          "%s data, orientation %d: not rendered", c.Name, sym);
+        int covered = 0, bad = 0;
+        double worst = 0.0;
+        for (int y = 0; y < size; ++y)
+          for (int x = 0; x < size; ++x)
           {
-            int A = transpose ? b : a, B = transpose ? a : b;
-            A = flipA ? 3 - A : A;
-            B = flipB ? 3 - B : B;
-            double* p = &ctrl[4 * (a + 4 * b + 16 * k)];
-            p[0] = x0 + side * A / 3.0;
-            p[1] = x0 + side * B / 3.0;
-            p[2] = H * (reversed ? 3 - k : k) / 3.0;
-            p[3] = c.Data[A + 4 * B];
+            const glm::dvec2 r = RayAt(true, size, x, y, 0.0);
+            const double u = (r.x - x0) / side, v = (r.y - x0) / side;
+            if (u < 0.02 || u > 0.98 || v < 0.02 || v > 0.98)
+              continue;
+            double bu[4], bvv[4], du[4], dv[4];
+            bv::CubicBasis(u, bu, du);
+            bv::CubicBasis(v, bvv, dv);
+            double expect = 0.0;
+            for (int B = 0; B < 4; ++B)
+              for (int A = 0; A < 4; ++A)
+                expect += bu[A] * bvv[B] * c.Data[A + 4 * B];
+            const bv::Pixel& px = frame.Color[size_t(y) * size + x];
+            const double err = px.A > 0.f ? std::fabs(px.R / px.A - expect) : 1.0;
+            ++covered;
+            worst = std::max(worst, err);
+            bad += err > 1e-5 ? 1 : 0;
           }
-      bv::Frame frame;
-      SetupTopCamera(frame, size, true);
-      bv::RenderSettings settings;
-      settings.Opacity = bv::OpacityMode::None;
-      bv::RenderStatistics stats;
-      bv::CellRenderer renderer;
-      BV_CHECK(renderer.RenderCell(ctrl.data(), tf, settings, frame, frame.Bounds(), stats),
-        "%s data, orientation %d: not rendered", c.Name, sym);
-      int covered = 0, bad = 0;
-      double worst = 0.0;
-      for (int y = 0; y < size; ++y)
-        for (int x = 0; x < size; ++x)
-        {
-          const glm::dvec2 r = RayAt(true, size, x, y, 0.0);
-          const double u = (r.x - x0) / side, v = (r.y - x0) / side;
-          if (u < 0.02 || u > 0.98 || v < 0.02 || v > 0.98)
-            continue;
-          double bu[4], bvv[4], du[4], dv[4];
-          bv::CubicBasis(u, bu, du);
-          bv::CubicBasis(v, bvv, dv);
-          double expect = 0.0;
-          for (int B = 0; B < 4; ++B)
-            for (int A = 0; A < 4; ++A)
-              expect += bu[A] * bvv[B] * c.Data[A + 4 * B];
-          const bv::Pixel& px = frame.Color[size_t(y) * size + x];
-          const double err = px.A > 0.f ? std::fabs(px.R / px.A - expect) : 1.0;
-          ++covered;
-          worst = std::max(worst, err);
-          bad += err > 1e-5 ? 1 : 0;
-        }
-      BV_CHECK(covered > 3000 && bad == 0,
-        "%s data, orientation %d: %d of %d pixels off the patch by more than 1e-5 (worst %.2e)",
-        c.Name, sym, bad, covered, worst);
-      if (sym == 0)
-        std::printf("face data (%s): %d pixels, worst error %.2e, %lld cells of quad faces\n",
-          c.Name, covered, worst, renderer.QuadCells);
-      BV_CHECK(renderer.QuadCells == (c.Quads ? 1 : 0),
-        "%s data, orientation %d: %lld cells of quad faces", c.Name, sym, renderer.QuadCells);
-    }
+        BV_CHECK(covered > 3000 && bad == 0,
+          "%s data, orientation %d: %d of %d pixels off the patch by more than 1e-5 (worst %.2e)",
+          c.Name, sym, bad, covered, worst);
+        if (sym == 0)
+          std::printf("face data (%s, quad test %s): %d pixels, worst error %.2e\n", c.Name,
+            quads ? "on" : "off", covered, worst);
+        BV_CHECK(renderer.QuadCells == quads, "%s data, orientation %d: %lld cells of quad faces",
+          c.Name, sym, renderer.QuadCells);
+      }
 }
 
 int main()
