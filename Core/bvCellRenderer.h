@@ -16,8 +16,9 @@
  * - step counts per axis from the projected length of the control polygons (an upper bound on
  *   the curves' screen length by the convex hull) times the step scale, or fewer where the
  *   cell is flat: the count keeping chords within tolerance of the curves (Flatness: Wang's
- *   bound on second differences in pixels and in data, and the clip w's variation; the faces
- *   in view depth too, FaceFlatness), when
+ *   bound on second differences in pixels, the clip w's variation and, along w, in data; the
+ *   faces in view depth too, FaceFlatness; the data of a face or sheet whose lattice does not
+ *   hold them within tolerance are evaluated at each fragment), when
  *   smaller; a face's edges take their own counts and are stitched to its lattice, so that
  *   faces meeting at an edge agree on it (RenderFace); the sheet count also follows the data's
  * variation across the sheets, so a cell seen along w keeps its depth resolution; the counts are
@@ -756,11 +757,12 @@ constexpr FaceSymmetryTable MakeFaceSymmetryTable()
 inline constexpr FaceSymmetryTable FaceSymmetry = MakeFaceSymmetryTable();
 
 /// A sheet's fragment (x, y, depth, u, v) of vertices carrying their parameters
-/// (CellRenderer::SetParams), given to fragment with the data of the sheet's patch there.
+/// (CellRenderer::SetParams), given to fragment with the data of the sheet's patch there (the
+/// patch held by value).
 template <typename Fragment>
 auto Evaluating(const CubicPatchPowers& data, Fragment&& fragment)
 {
-  return [&data, fragment](int x, int y, float d, float u, float v)
+  return [data, fragment](int x, int y, float d, float u, float v)
   { fragment(x, y, d, static_cast<float>(data.At(u, v)), 0.f); };
 }
 
@@ -1658,17 +1660,18 @@ private:
   /// and warped grid within 0.1 dB, the robustness test's twisted ring 53.2 / 42.2 -> 53.0 /
   /// 41.8 dB.)
   static constexpr double FaceDataTolerance = 1.0 / 1024.0;
-  /// The cell's sheets and their u, v steps keep their data within this fraction of the
-  /// transfer function's range: a segment's data error shifts its colour and opacity.
-  /// Measured at 512^2 against the reference, Step Scale 1, from
-  /// 1/2048: torus / warped 16^3 / blunt fin / combustor Tricubic 67.3 / 64.6 / 71.0 / 64.7 ->
-  /// 66.3 / 63.1 / 69.1 / 63.5 dB, largest errors the same; one steady frame -8% / -25%
-  /// instructions on the blunt fin / combustor (1/512 for the faces too cost the robustness
-  /// test's twisted ring 51.4 -> 47.6 dB; u and v at 1/2048 kept half the gain). Then 1/512 ->
-  /// 1/256 (one 8-bit level of the range), with SheetFraction 0.35 -> 0.25: 66.9 / 62.9 / 68.9 /
-  /// 63.2 -> 64.9 / 62.3 / 67.7 / 62.1 dB, largest errors the same; one steady frame -10% on the
-  /// combustor (1/256 alone), -13% / -9% / -4% / -10% on the combustor / blunt fin / LOx post /
-  /// warped 32^3 (both).
+  /// The sheets' count along w keeps the data within this fraction of the transfer function's
+  /// range along the rays (a segment's data error shifts its colour and opacity), and a cell
+  /// whose u, v lattice does not hold its sheets' data within it evaluates them at each
+  /// fragment (DirectSheets; until 2ab0791 the data refined the u, v lattice). Measured at 512^2
+  /// against the reference, Step Scale 1, from 1/2048: torus / warped 16^3 / blunt fin / combustor
+  /// Tricubic 67.3 / 64.6 / 71.0 / 64.7 -> 66.3 / 63.1 / 69.1 / 63.5 dB, largest errors the same;
+  /// one steady frame -8% / -25% instructions on the blunt fin / combustor (1/512 for the faces too
+  /// cost the robustness test's twisted ring 51.4 -> 47.6 dB; u and v at 1/2048 kept half the
+  /// gain). Then 1/512 -> 1/256 (one 8-bit level of the range), with SheetFraction 0.35 ->
+  /// 0.25: 66.9 / 62.9 / 68.9 / 63.2 -> 64.9 / 62.3 / 67.7 / 62.1 dB, largest errors the same; one
+  /// steady frame -10% on the combustor (1/256 alone), -13% / -9% / -4% / -10% on the combustor /
+  /// blunt fin / LOx post / warped 32^3 (both).
   static constexpr double SheetDataTolerance = 1.0 / 256.0;
   /// ... and a step's clip w varies by at most this fraction (screen-linear interpolation).
   static constexpr double PerspectiveTolerance = 0.05;
@@ -1941,10 +1944,11 @@ private:
    * pixels of chord error; counts per cell along each axis make a cell's edges agree but not a face
    * shared by two cells, and a face seen edge-on turns any difference of its two tessellations into
    * a large one in depth: 45 pixels in 3364 off by up to 8%.) A flat face whose edges are single
-   * chords is one quad. The vertices carry their parameters on the canonical net (SetParams)
-   * instead of their data: each fragment's data is the face's patch (CubicPatchPowers) at its
-   * interpolated parameters, the same bits from either cell, so a face's data do not refine its
-   * lattice.
+   * chords is one quad. The data do not refine the lattice: where it holds them within
+   * FaceDataTolerance they are interpolated between the vertices, elsewhere the vertices carry
+   * their parameters on the canonical net (SetParams) instead and each fragment's data is the
+   * face's patch (CubicPatchPowers) at its interpolated parameters; the choice and the values
+   * from the face alone, the same bits from either cell.
    * A lattice of more than TileSteps steps along a direction (in front of the near plane) is
    * tessellated in tiles, and tiles whose
    * piece of the face lies outside box (by its control points' convex hull) are skipped.
@@ -2215,8 +2219,9 @@ private:
     // The lattice follows the face's shape alone. Where its steps keep the chords of the data
     // within FaceDataTolerance (along the edges too), the data are interpolated between its
     // vertices; elsewhere the vertices carry their parameters (u, v) on the canonical net, and
-    // each fragment takes the data patch at its own: the data of the point of the face within
-    // the chords' tolerance of the pixel's. Its w (channel 5, PerLayer) is then bilinear in
+    // each fragment takes the data patch at its own (interpolated linearly in screen space:
+    // within the perspective tolerance of the pixel's, as the vertex-interpolated data were).
+    // Its w (channel 5, PerLayer) is then bilinear in
     // (u, v): constant on a face across w, linear along w on the others. Both from the face
     // alone, the same in either cell. Without flatness the lattice has one step per pixel.
     bool params = false;
@@ -2581,7 +2586,9 @@ private:
    * differences: each sheet's bicubic patch (the cell's w curves at r / nw) is evaluated on
    * its lattice as a face is (FaceTile), in tiles of which only those over box are computed
    * (TiledPatch) where the lattice is larger than a tile (a cell larger than the image), at
-   * once where it is small (cheaper than the forward differences' set-up).
+   * once where it is small (cheaper than the forward differences' set-up). With params the
+   * vertices carry their (u, v) and the fragments take the sheet's data patch there
+   * (Evaluating).
    */
   template <typename SheetFragment>
   void DirectSheets(const Frame& frame, const double* oc, int nu, int nv, int nw, bool params,

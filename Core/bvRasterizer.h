@@ -32,8 +32,8 @@ struct RasterVertex
 {
   int64_t X = 0, Y = 0; // pixels * SubPixelScale, y up, pixel (i, j) centred at (i + .5, j + .5)
   float Depth = 0.f;    // view depth (distance along -z in eye space)
-  float Value = 0.f;    // data value
-  float W = 0.f;        // parametric coordinate across the sheets
+  float Value = 0.f;    // data value (or a parameter u: CellRenderer::SetParams)
+  float W = 0.f;        // parametric coordinate across the sheets (or a parameter v)
   bool Valid = false;   // in front of the near plane and inside the integer range
 };
 

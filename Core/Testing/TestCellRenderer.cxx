@@ -1032,16 +1032,20 @@ void TestQuadFaces()
 }
 
 // A box cell seen from above (parallel), its data constant along z and bicubic across: the
-// faces are flat, one quad each by their shape, and their data are the patch's at each
-// fragment (the ray's entry and exit have the same data, so a pixel's colour over its opacity
-// is the data at its centre, the ramp's red). Strongly curved data (a lattice by the data alone
-// would take many steps; errors of 0.1 interpolated over the quad) and barely curved ones
-// (within the sheets' tolerance but not within the faces': 7e-4 interpolated at the centre), in
-// the 8 orientations of the cell's (a, b) net, with the cell's faces found one quad at once
-// (QuadFaces) and by their own analysis: every pixel within 1e-5 of the closed form.
+// faces are flat, and their data are the patch's at each fragment (the ray's entry and exit
+// have the same data, so a pixel's colour over its opacity is the data at its centre, the
+// ramp's red). Strongly curved data (a lattice by the data alone would take many steps; errors
+// of 0.1 interpolated over a quad) and barely curved ones (within the sheets' tolerance but not
+// within the faces': 7e-4 interpolated at the centre), in the 8 orientations of the cell's
+// (a, b) net, with the cell's faces found one quad at once (QuadFaces) and by their own
+// analysis, with its control points evenly spaced (each face one quad) and unevenly along x (a
+// lattice of many steps stitched to its edges, ZipEdge, untiled and tiled): every pixel within 1e-5
+// of the closed form, plus the data's change over 0.06 pixel where the lattice is uneven (the
+// chords' tolerance, 0.05 pixel). In None mode, and in PerLayer, where the top and bottom faces' w
+// (taken at the fragments from the face's corners) gives the layer opacity exactly.
 void TestFaceData()
 {
-  const double x0 = 0.1, side = 0.8, H = 0.5;
+  const double x0 = 0.1, side = 0.8, H = 0.5, Opacity = 0.3;
   const int size = 96;
   struct Case
   {
@@ -1056,69 +1060,105 @@ void TestFaceData()
       { 0.5, 0.5, 0.5, 0.5, 0.5, 0.5 + e, 0.5 + e, 0.5, 0.5, 0.5 + e, 0.5 + e, 0.5, 0.5, 0.5, 0.5,
         0.5 } },
   };
-  const bv::TransferFunctionTable tf = Ramp(0.5f, 0.3f);
+  // The x of the lattice's columns: even, uneven (a lattice of a dozen steps) and very uneven
+  // (more than a tile's, TileSteps: the strips then evaluate the inner vertices themselves).
+  const double spacings[3][4] = { { 0.0, 1.0 / 3, 2.0 / 3, 1.0 }, { 0.0, 0.1, 0.5, 1.0 },
+    { 0.0, 0.6, 0.4, 1.0 } };
+  const char* spacingNames[3] = { "even", "uneven", "very uneven" };
+  const double pixel = RayAt(true, size, 1, 0, 0.0).x - RayAt(true, size, 0, 0, 0.0).x;
+  const bv::TransferFunctionTable tf = Ramp(0.5f, float(Opacity));
   for (const Case& c : cases)
-    for (int quads = 0; quads < 2; ++quads)
-      for (int sym = 0; sym < 8; ++sym)
-      {
-        // Control point (a, b, k) of the cell is the box's lattice point (A, B) of the symmetry;
-        // k runs down where the symmetry reverses the orientation.
-        const bool transpose = (sym & 4) != 0, flipA = (sym & 1) != 0, flipB = (sym & 2) != 0;
-        const bool reversed = transpose != (flipA != flipB);
-        std::vector<double> ctrl(64 * 4);
-        for (int k = 0; k < 4; ++k)
-          for (int b = 0; b < 4; ++b)
-            for (int a = 0; a < 4; ++a)
-            {
-              int A = transpose ? b : a, B = transpose ? a : b;
-              A = flipA ? 3 - A : A;
-              B = flipB ? 3 - B : B;
-              double* p = &ctrl[4 * (a + 4 * b + 16 * k)];
-              p[0] = x0 + side * A / 3.0;
-              p[1] = x0 + side * B / 3.0;
-              p[2] = H * (reversed ? 3 - k : k) / 3.0;
-              p[3] = c.Data[A + 4 * B];
-            }
-        bv::Frame frame;
-        SetupTopCamera(frame, size, true);
-        bv::RenderSettings settings;
-        settings.Opacity = bv::OpacityMode::None;
-        bv::RenderStatistics stats;
-        bv::CellRenderer renderer;
-        renderer.FindQuadFaces = quads == 1;
-        BV_CHECK(renderer.RenderCell(ctrl.data(), tf, settings, frame, frame.Bounds(), stats),
-          "%s data, orientation %d: not rendered", c.Name, sym);
-        int covered = 0, bad = 0;
-        double worst = 0.0;
-        for (int y = 0; y < size; ++y)
-          for (int x = 0; x < size; ++x)
+    for (int spacing = 0; spacing < 3; ++spacing)
+      for (int mode = 0; mode < 2; ++mode)
+        for (int quads = 0; quads < 2; ++quads)
+          for (int sym = 0; sym < 8; ++sym)
           {
-            const glm::dvec2 r = RayAt(true, size, x, y, 0.0);
-            const double u = (r.x - x0) / side, v = (r.y - x0) / side;
-            if (u < 0.02 || u > 0.98 || v < 0.02 || v > 0.98)
-              continue;
-            double bu[4], bvv[4], du[4], dv[4];
-            bv::CubicBasis(u, bu, du);
-            bv::CubicBasis(v, bvv, dv);
-            double expect = 0.0;
-            for (int B = 0; B < 4; ++B)
-              for (int A = 0; A < 4; ++A)
-                expect += bu[A] * bvv[B] * c.Data[A + 4 * B];
-            const bv::Pixel& px = frame.Color[size_t(y) * size + x];
-            const double err = px.A > 0.f ? std::fabs(px.R / px.A - expect) : 1.0;
-            ++covered;
-            worst = std::max(worst, err);
-            bad += err > 1e-5 ? 1 : 0;
+            const double* g = spacings[spacing];
+            // Control point (a, b, k) of the cell is the box's lattice point (A, B) of the
+            // symmetry; k runs down where the symmetry reverses the orientation.
+            const bool transpose = (sym & 4) != 0, flipA = (sym & 1) != 0, flipB = (sym & 2) != 0;
+            const bool reversed = transpose != (flipA != flipB);
+            std::vector<double> ctrl(64 * 4);
+            for (int k = 0; k < 4; ++k)
+              for (int b = 0; b < 4; ++b)
+                for (int a = 0; a < 4; ++a)
+                {
+                  int A = transpose ? b : a, B = transpose ? a : b;
+                  A = flipA ? 3 - A : A;
+                  B = flipB ? 3 - B : B;
+                  double* p = &ctrl[4 * (a + 4 * b + 16 * k)];
+                  p[0] = x0 + side * g[A];
+                  p[1] = x0 + side * B / 3.0;
+                  p[2] = H * (reversed ? 3 - k : k) / 3.0;
+                  p[3] = c.Data[A + 4 * B];
+                }
+            bv::Frame frame;
+            SetupTopCamera(frame, size, true);
+            bv::RenderSettings settings;
+            settings.Opacity = mode ? bv::OpacityMode::PerLayer : bv::OpacityMode::None;
+            bv::RenderStatistics stats;
+            bv::CellRenderer renderer;
+            renderer.FindQuadFaces = quads == 1;
+            BV_CHECK(renderer.RenderCell(ctrl.data(), tf, settings, frame, frame.Bounds(), stats),
+              "%s data, orientation %d: not rendered", c.Name, sym);
+            int covered = 0, bad = 0;
+            double worst = 0.0;
+            for (int y = 0; y < size; ++y)
+              for (int x = 0; x < size; ++x)
+              {
+                const glm::dvec2 r = RayAt(true, size, x, y, 0.0);
+                const double X = (r.x - x0) / side, v = (r.y - x0) / side;
+                if (X < 0.02 || X > 0.98 || v < 0.02 || v > 0.98)
+                  continue;
+                // u of the pixel's x: the columns' cubic is increasing (bisection).
+                auto column = [&](double t, double& slope)
+                {
+                  double bt[4], dt[4];
+                  bv::CubicBasis(t, bt, dt);
+                  slope = dt[0] * g[0] + dt[1] * g[1] + dt[2] * g[2] + dt[3] * g[3];
+                  return bt[0] * g[0] + bt[1] * g[1] + bt[2] * g[2] + bt[3] * g[3];
+                };
+                double lo = 0.0, hi = 1.0, slope = 1.0;
+                for (int it = 0; it < 60; ++it)
+                {
+                  const double mid = 0.5 * (lo + hi);
+                  (column(mid, slope) < X ? lo : hi) = mid;
+                }
+                const double u = 0.5 * (lo + hi);
+                column(u, slope);
+                double bu[4], bvv[4], du[4], dv[4];
+                bv::CubicBasis(u, bu, du);
+                bv::CubicBasis(v, bvv, dv);
+                double expect = 0.0, dsdu = 0.0;
+                for (int B = 0; B < 4; ++B)
+                  for (int A = 0; A < 4; ++A)
+                  {
+                    expect += bu[A] * bvv[B] * c.Data[A + 4 * B];
+                    dsdu += du[A] * bvv[B] * c.Data[A + 4 * B];
+                  }
+                // The data's change over 0.06 pixel along x (u per pixel: 1 / (side x'(u))).
+                const double tolerance =
+                  1e-5 + (spacing ? 0.06 * pixel * std::fabs(dsdu) / (side * slope) : 0.0);
+                const bv::Pixel& px = frame.Color[size_t(y) * size + x];
+                double err = px.A > 0.f ? std::fabs(px.R / px.A - expect) / tolerance : 1e9;
+                if (mode == 1)
+                  err = std::max(err, std::fabs(px.A - Opacity) / 1e-5);
+                ++covered;
+                worst = std::max(worst, err);
+                bad += err > 1.0 ? 1 : 0;
+              }
+            const char* how = mode ? "PerLayer" : "None";
+            BV_CHECK(covered > 3000 && bad == 0,
+              "%s data, %s spacing, %s, orientation %d: %d of %d pixels off the patch (worst "
+              "%.2f of the tolerance)",
+              c.Name, spacingNames[spacing], how, sym, bad, covered, worst);
+            if (sym == 0)
+              std::printf("face data (%s, %s spacing, %s, quad test %s): %d pixels, worst %.3f "
+                          "of the tolerance\n",
+                c.Name, spacingNames[spacing], how, quads ? "on" : "off", covered, worst);
+            BV_CHECK(renderer.QuadCells == (quads && !spacing ? 1 : 0),
+              "%s data, orientation %d: %lld cells of quad faces", c.Name, sym, renderer.QuadCells);
           }
-        BV_CHECK(covered > 3000 && bad == 0,
-          "%s data, orientation %d: %d of %d pixels off the patch by more than 1e-5 (worst %.2e)",
-          c.Name, sym, bad, covered, worst);
-        if (sym == 0)
-          std::printf("face data (%s, quad test %s): %d pixels, worst error %.2e\n", c.Name,
-            quads ? "on" : "off", covered, worst);
-        BV_CHECK(renderer.QuadCells == quads, "%s data, orientation %d: %lld cells of quad faces",
-          c.Name, sym, renderer.QuadCells);
-      }
 }
 
 int main()
