@@ -1215,8 +1215,7 @@ public:
           double wb[4], derivative[4], c[16];
           CubicBasis(static_cast<double>(r) / nw, wb, derivative);
           for (int i = 0; i < 16; ++i)
-            c[i] = wb[0] * oc[NC * i + 4] + wb[1] * oc[NC * (i + 16) + 4] +
-              wb[2] * oc[NC * (i + 32) + 4] + wb[3] * oc[NC * (i + 48) + 4];
+            c[i] = AlongW(oc, wb, i, 4);
           CubicPatchPowers data;
           data.Set(c);
           RasterizeMesh(this->Mesh.data(), nu, nv, box, Evaluating(data, sheetFragment(r)));
@@ -2047,23 +2046,26 @@ private:
     // where they do: the symmetries map corners to corners).
     int best[16];
     double cnet[16][NF];
+    auto canonicalPoint = [&](int i) { best[i] = net[FaceSymmetry.At[bestSym][i]]; };
     auto canonical = [&](int i)
     {
-      best[i] = net[FaceSymmetry.At[bestSym][i]];
+      canonicalPoint(i);
       for (int ch = 0; ch < NF; ++ch)
         cnet[i][ch] = oc[NC * best[i] + ch];
     };
     ForNet(cornersOnly, canonical);
     // The indices of the whole net where only its corners were taken (their channels stay
-    // unread).
+    // unread), once.
+    bool whole = !cornersOnly;
     auto wholeNet = [&]()
     {
-      if (!cornersOnly)
+      if (whole)
         return;
+      whole = true;
       for (int i = 0; i < 16; ++i)
         netPoint(i);
       for (int i = 0; i < 16; ++i)
-        best[i] = net[FaceSymmetry.At[bestSym][i]];
+        canonicalPoint(i);
     };
     // The rows of the canonical net along each direction (j = 0..3; the edges are j = 0, 3)
     // as indices into oc with the axis and first point of the cell's row (ControlRows), and
@@ -2230,10 +2232,7 @@ private:
       {
         const int steps =
           zipped ? std::min({ fn[dir], edgeSteps[2 * dir], edgeSteps[2 * dir + 1] }) : fn[dir];
-        if (!(scale *
-                DataSteps(
-                  quad ? std::max(dcurv[0], dcurv[1]) : dcurv[dir], range, FaceDataTolerance) <=
-              steps))
+        if (!(scale * DataSteps(dcurv[dir], range, FaceDataTolerance) <= steps))
           params = true;
       }
     CubicPatchPowers data;
@@ -2603,8 +2602,7 @@ private:
       for (int i = 0; i < 16; ++i)
       {
         for (int ch = 0; ch < 5; ++ch)
-          sheet[i][ch] = wb[0] * oc[NC * i + ch] + wb[1] * oc[NC * (i + 16) + ch] +
-            wb[2] * oc[NC * (i + 32) + ch] + wb[3] * oc[NC * (i + 48) + ch];
+          sheet[i][ch] = AlongW(oc, wb, i, ch);
         sheet[i][5] = static_cast<double>(r) / nw;
       }
       auto tessellate = [&](auto&& fragment)
@@ -2631,6 +2629,14 @@ private:
       else
         tessellate(sheetFragment(r));
     }
+  }
+
+  /// Channel ch of point i (a + 4 b) of the sheet at the w of the Bernstein weights wb: the
+  /// cell's w curve through it (DirectSheets, and the forward differences' data patch).
+  static double AlongW(const double* oc, const double wb[4], int i, int ch)
+  {
+    return wb[0] * oc[NC * i + ch] + wb[1] * oc[NC * (i + 16) + ch] +
+      wb[2] * oc[NC * (i + 32) + ch] + wb[3] * oc[NC * (i + 48) + ch];
   }
 
   /// A vertex of a face or a sheet carries its parameters on its net, (p / np, q / nq), in place

@@ -85,6 +85,21 @@ glm::dvec2 RayAt(bool parallel, int size, int px, int py, double z, double fovy 
   return glm::dvec2(0.5 + nx * half, 0.5 + ny * half);
 }
 
+// f(x, y, u, v) for the pixels of a size^2 parallel top view (SetupTopCamera) whose ray meets
+// the square [x0, x0 + side]^2 at (u, v) within [0.02, 0.98]^2, away from its walls.
+template <typename F>
+void ForSquarePixels(int size, double x0, double side, F&& f)
+{
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < size; ++x)
+    {
+      const glm::dvec2 r = RayAt(true, size, x, y, 0.0);
+      const double u = (r.x - x0) / side, v = (r.y - x0) / side;
+      if (u >= 0.02 && u <= 0.98 && v >= 0.02 && v <= 0.98)
+        f(x, y, u, v);
+    }
+}
+
 bv::TransferFunctionTable Constant(double alpha)
 {
   bv::TransferFunctionTable tf;
@@ -383,13 +398,9 @@ void TestBulgedFace()
     "bulged cell");
   int covered = 0, inner = 0, bad = 0, badInner = 0;
   double worst = 0.0, worstInner = 0.0;
-  for (int y = 0; y < size; ++y)
-    for (int x = 0; x < size; ++x)
+  ForSquarePixels(size, x0, side,
+    [&](int x, int y, double u, double v)
     {
-      const glm::dvec2 r = RayAt(true, size, x, y, 0.0);
-      const double u = (r.x - x0) / side, v = (r.y - x0) / side;
-      if (u < 0.02 || u > 0.98 || v < 0.02 || v > 0.98)
-        continue;
       const double z = H * (1.0 + h * 9.0 * u * (1 - u) * v * (1 - v));
       const double expect = 1.0 - std::pow(1.0 - Alpha, z / UnitDistance);
       const double err = std::fabs(frame.Color[size_t(y) * size + x].A - expect) / expect;
@@ -402,7 +413,7 @@ void TestBulgedFace()
         worstInner = std::max(worstInner, err);
         badInner += err > 2e-3 ? 1 : 0;
       }
-    }
+    });
   BV_CHECK(
     covered > 3000 && inner > 2800, "bulged face: %d covered pixels, %d inner", covered, inner);
   BV_CHECK(badInner == 0,
@@ -1103,13 +1114,9 @@ void TestFaceData()
               "%s data, orientation %d: not rendered", c.Name, sym);
             int covered = 0, bad = 0;
             double worst = 0.0;
-            for (int y = 0; y < size; ++y)
-              for (int x = 0; x < size; ++x)
+            ForSquarePixels(size, x0, side,
+              [&](int x, int y, double X, double v)
               {
-                const glm::dvec2 r = RayAt(true, size, x, y, 0.0);
-                const double X = (r.x - x0) / side, v = (r.y - x0) / side;
-                if (X < 0.02 || X > 0.98 || v < 0.02 || v > 0.98)
-                  continue;
                 // u of the pixel's x: the columns' cubic is increasing (bisection).
                 auto column = [&](double t, double& slope)
                 {
@@ -1146,7 +1153,7 @@ void TestFaceData()
                 ++covered;
                 worst = std::max(worst, err);
                 bad += err > 1.0 ? 1 : 0;
-              }
+              });
             const char* how = mode ? "PerLayer" : "None";
             BV_CHECK(covered > 3000 && bad == 0,
               "%s data, %s spacing, %s, orientation %d: %d of %d pixels off the patch (worst "
