@@ -1112,20 +1112,21 @@ public:
 
     // 7. The interior sheets (forward differences, or direct evaluation: DirectSheets); each
     // hit ends a segment.
-    auto composite = [&, gapStarts, gapEnds, prevs](
+    const double perLength = SegmentScale(settings);
+    auto composite = [&, gapStarts, gapEnds, prevs, perLength](
                        size_t l, int x, int y, const Hit& a, const Hit& b)
     {
       const size_t pix = static_cast<size_t>(y) * frame.Width + x;
       const Hit& g0 = gapStarts[l];
       const Hit& g1 = gapEnds[l];
       if (std::isnan(g0.D) || !(b.D > g0.D) || !(a.D < g1.D))
-        this->Segment(frame, pix, a, b, tf, settings, stats);
+        this->Segment(frame, pix, a, b, tf, settings, perLength, stats);
       else
       {
         if (a.D < g0.D)
-          this->Segment(frame, pix, a, g0, tf, settings, stats);
+          this->Segment(frame, pix, a, g0, tf, settings, perLength, stats);
         if (b.D > g1.D)
-          this->Segment(frame, pix, g1, b, tf, settings, stats);
+          this->Segment(frame, pix, g1, b, tf, settings, perLength, stats);
       }
       prevs[l] = b;
     };
@@ -2657,9 +2658,19 @@ private:
       SetScreenPosition(out, frame.ScreenX(val[0], val[2]), frame.ScreenY(val[1], val[2]));
   }
 
-  /// Composites the ray segment a -> b (a.D < b.D) at pixel pix (keeps it, deferred).
+  /// What Segment multiplies a segment's length by: 1 / the unit distance (Physical) or 1 / the
+  /// thickness (PerLayer), once per cell (a division per segment was 2% of a combustor frame).
+  static double SegmentScale(const RenderSettings& settings)
+  {
+    return 1.0 /
+      (settings.Opacity == OpacityMode::PerLayer ? settings.Thickness : settings.UnitDistance);
+  }
+
+  /// Composites the ray segment a -> b (a.D < b.D) at pixel pix (keeps it, deferred); perLength
+  /// is SegmentScale(settings).
   BV_ALWAYS_INLINE void Segment(Frame& frame, size_t pix, const Hit& a, const Hit& b,
-    const TransferFunctionTable& tf, const RenderSettings& settings, RenderStatistics& stats)
+    const TransferFunctionTable& tf, const RenderSettings& settings, double perLength,
+    RenderStatistics& stats)
   {
     Pixel& out = frame.Color[pix];
     const float opaque = frame.OpaqueDepth[pix];
@@ -2683,11 +2694,11 @@ private:
       case OpacityMode::Physical:
       {
         const double ds = (d1 - a.D) * static_cast<double>(frame.RayFactor[pix]);
-        alpha = OneMinusExp(c[4] * ds / settings.UnitDistance);
+        alpha = OneMinusExp(c[4] * ds * perLength);
         break;
       }
       case OpacityMode::PerLayer:
-        alpha = OneMinusExp(c[4] * t * std::fabs(b.W - a.W) / settings.Thickness);
+        alpha = OneMinusExp(c[4] * t * std::fabs(b.W - a.W) * perLength);
         break;
       default:
         alpha = c[3];
