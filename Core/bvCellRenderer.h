@@ -848,6 +848,7 @@ public:
     // (ControlRows), whose rows they are.
     ControlRows rows;
     double screenLen[3] = { 0, 0, 0 }, dataVar = 0.0;
+    double dataLo = std::numeric_limits<double>::infinity(), dataHi = -dataLo; // all 64 points
     double chords = 0.0; // NaN where a chord is (screen positions beyond double's range)
     bool measured[3] = { false, false, false };
     // The chords of the rows along an axis, in front of the near plane (a cell reaching behind
@@ -884,6 +885,11 @@ public:
         for (int k = 0; k < 3; ++k)
           dv += std::fabs(row[NC * 16 * (k + 1) + 4] - row[NC * 16 * k + 4]);
         dataVar = std::max(dataVar, dv);
+        for (int k = 0; k < 4; ++k)
+        {
+          dataLo = std::min(dataLo, row[NC * 16 * k + 4]);
+          dataHi = std::max(dataHi, row[NC * 16 * k + 4]);
+        }
       }
     measure(2);
     // With adaptive steps, a direction u or v flat enough for one step takes one whatever its
@@ -977,9 +983,14 @@ public:
       !(scale * DataSteps(dcurv[0], range, SheetDataTolerance) <= nu &&
         scale * DataSteps(dcurv[1], range, SheetDataTolerance) <= nv);
     // The sheets cut each ray into its segments: by flatness alone a flat cell would get one
-    // segment per ray, so they keep a fraction of one per pixel of the w polygons.
-    const double sheets =
-      settings.AdaptiveSteps ? std::max(flat[2], SheetFraction * screenLen[2] * scale) : flat[2];
+    // segment per ray, so they keep a fraction of one per pixel of the w polygons, where the
+    // cell's data span more than SheetDataTolerance of the range (the convex hull of its control
+    // points holds them: elsewhere the data along every segment are within it of the segment's).
+    const bool dataFlat =
+      range > 0.0 && dataHi >= dataLo && dataHi - dataLo <= SheetDataTolerance * range;
+    const double sheets = settings.AdaptiveSteps
+      ? std::max(flat[2], dataFlat ? 0.0 : SheetFraction * screenLen[2] * scale)
+      : flat[2];
     const int nw = std::max(StepCount(sheets, maxSteps, allInFront),
       StepCount(scale * settings.SheetsPerDataRange * dataVar / range, maxSteps, allInFront));
     const bool tiled = nu > maxSteps || nv > maxSteps;
@@ -1688,6 +1699,9 @@ private:
   /// none 64.0 / 71.4 dB on the torus / blunt fin tricubic, 0.35 69.4 / 72.1 dB, one per pixel
   /// 76.5 / 74.4 dB with 2.5 / 1.5 times the segments, before the sheets went to data within
   /// SheetDataTolerance; 0.35 -> 0.25 with it at 1/256 above: the blunt fin's frame -7% alone).
+  /// Not in a cell whose data span SheetDataTolerance of the range at most (RenderCell): 7% / 13%
+  /// fewer segments on the blunt fin / LOx post, 2% / 3% shorter frames, the combustor's data
+  /// vary in every cell; against the reference within 0.1 dB.
   static constexpr double SheetFraction = 0.25;
 
   /**
