@@ -985,9 +985,10 @@ public:
     // The sheets cut each ray into its segments: by flatness alone a flat cell would get one
     // segment per ray, so they keep a fraction of one per pixel of the w polygons, where the
     // cell's data span more than SheetDataTolerance of the range (the convex hull of its control
-    // points holds them: elsewhere the data along every segment are within it of the segment's).
-    const bool dataFlat =
-      range > 0.0 && dataHi >= dataLo && dataHi - dataLo <= SheetDataTolerance * range;
+    // points holds them: elsewhere the data along every segment are within it of the segment's,
+    // and its opacity adds up along the ray), or in None mode (its image counts the segments).
+    const bool dataFlat = settings.Opacity != OpacityMode::None && range > 0.0 &&
+      dataHi >= dataLo && dataHi - dataLo <= SheetDataTolerance * range;
     const double sheets = settings.AdaptiveSteps
       ? std::max(flat[2], dataFlat ? 0.0 : SheetFraction * screenLen[2] * scale)
       : flat[2];
