@@ -336,9 +336,14 @@ struct Frame
         this->MaxRayFactor = std::max(this->MaxRayFactor, static_cast<double>(f));
       }
   }
-  /// Screen position in pixels of a clip-space point with w > 0.
-  double ScreenX(double xc, double wc) const { return (xc / wc * 0.5 + 0.5) * this->Width; }
-  double ScreenY(double yc, double wc) const { return (yc / wc * 0.5 + 0.5) * this->Height; }
+  /// Screen position in pixels (sx, sy) of a clip-space point (xc, yc, wc) with wc > 0: one
+  /// division for both (two were 1% of a combustor frame).
+  void Screen(double xc, double yc, double wc, double& sx, double& sy) const
+  {
+    const double half = 0.5 / wc;
+    sx = (xc * half + 0.5) * this->Width;
+    sy = (yc * half + 0.5) * this->Height;
+  }
   PixelRect Bounds() const { return PixelRect{ 0, 0, this->Width, this->Height }; }
   /// The image's diagonal in pixels.
   double Diagonal() const
@@ -1421,7 +1426,8 @@ public:
         allInFront = false;
         continue;
       }
-      const double sx = frame.ScreenX(c[0], c[2]), sy = frame.ScreenY(c[1], c[2]);
+      double sx, sy;
+      frame.Screen(c[0], c[1], c[2], sx, sy);
       x0 = std::min(x0, sx);
       x1 = std::max(x1, sx);
       y0 = std::min(y0, sy);
@@ -1508,8 +1514,9 @@ private:
       o[4] = p[3];
       o[5] = 0.0; // set after orientation
       const bool front = c[2] > 0.0;
-      const double sx = front ? frame.ScreenX(c[0], c[2]) : 0.0;
-      const double sy = front ? frame.ScreenY(c[1], c[2]) : 0.0;
+      double sx = 0.0, sy = 0.0;
+      if (front)
+        frame.Screen(c[0], c[1], c[2], sx, sy);
       o[6] = sx;
       o[7] = sy;
       x0 = std::min(x0, sx);
@@ -1619,8 +1626,8 @@ private:
     {
       if (!(pts[i][2] > 0.0))
         return true;
-      const double sx = frame.ScreenX(pts[i][0], pts[i][2]);
-      const double sy = frame.ScreenY(pts[i][1], pts[i][2]);
+      double sx, sy;
+      frame.Screen(pts[i][0], pts[i][1], pts[i][2], sx, sy);
       x0 = std::min(x0, sx);
       x1 = std::max(x1, sx);
       y0 = std::min(y0, sy);
@@ -2670,7 +2677,11 @@ private:
     out.Value = static_cast<float>(val[4]);
     out.W = wp;
     if (out.Valid)
-      SetScreenPosition(out, frame.ScreenX(val[0], val[2]), frame.ScreenY(val[1], val[2]));
+    {
+      double sx, sy;
+      frame.Screen(val[0], val[1], val[2], sx, sy);
+      SetScreenPosition(out, sx, sy);
+    }
   }
 
   /// What Segment multiplies a segment's length by: 1 / the unit distance (Physical) or 1 / the
