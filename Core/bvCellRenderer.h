@@ -2219,10 +2219,14 @@ private:
                 FaceFlatness(std::sqrt(curv[dir]), ddepth[dir], w1 / w0, range, depth,
                   tf.GetMaxExtinction(), extinction),
               StepCap(len[dir], diag, maxSteps), true));
-        const int edgeMax = *std::max_element(edgeSteps, edgeSteps + 4);
-        // A flat face whose edges are single chords is one quad between its corners; otherwise
-        // at least 2 steps, for the lattice's inner vertices to which the edges are stitched.
-        if (fn[0] == 1 && fn[1] == 1 && edgeMax == 1)
+        // A face whose edges take the lattice's own steps (both edges of each direction) is its
+        // lattice alone: its boundary vertices are the edges' points bit for bit (FaceTile's
+        // rows at the end weights 1, 0, 0, 0 are the net's, LatticeRow and RowPoint sum as
+        // ZipEdge's edges do), a flat face whose edges are single chords one quad between its
+        // corners. Otherwise at least 2 steps, for the lattice's inner vertices to which the
+        // edges are stitched.
+        if (edgeSteps[0] == fn[0] && edgeSteps[1] == fn[0] && edgeSteps[2] == fn[1] &&
+          edgeSteps[3] == fn[1])
           zipped = false;
         else
           for (int dir = 0; dir < 2; ++dir)
