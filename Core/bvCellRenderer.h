@@ -1965,13 +1965,14 @@ private:
    * disagreeing, 2 pixels in 3364 of the slab tests off their closed form by up to 20% at 0.02
    * pixels of chord error; counts per cell along each axis make a cell's edges agree but not a face
    * shared by two cells, and a face seen edge-on turns any difference of its two tessellations into
-   * a large one in depth: 45 pixels in 3364 off by up to 8%.) A flat face whose edges are single
-   * chords is one quad. The data do not refine the lattice: where it holds them within
-   * FaceDataTolerance they are interpolated between the vertices, elsewhere the vertices carry
-   * their parameters on the canonical net (SetParams) instead and each fragment's data is the
-   * face's patch (CubicPatchPowers) at its interpolated parameters; the choice and the values
-   * from the face alone, the same bits from either cell.
-   * A lattice of more than TileSteps steps along a direction (in front of the near plane) is
+   * a large one in depth: 45 pixels in 3364 off by up to 8%.) A face whose edges take its
+   * lattice's own steps is that lattice alone, not stitched (its boundary vertices are the
+   * edges'), a flat face whose edges are single chords one quad. The data do not refine the
+   * lattice: where it holds them within FaceDataTolerance they are interpolated between the
+   * vertices, elsewhere the vertices carry their parameters on the canonical net (SetParams)
+   * instead and each fragment's data is the face's patch (CubicPatchPowers) at its interpolated
+   * parameters; the choice and the values from the face alone, the same bits from either cell. A
+   * lattice of more than TileSteps steps along a direction (in front of the near plane) is
    * tessellated in tiles, and tiles whose
    * piece of the face lies outside box (by its control points' convex hull) are skipped.
    * The lengths and second differences of the face's rows are the cell's (rows: ControlRows).
