@@ -988,17 +988,28 @@ public:
       !(scale * DataSteps(dcurv[0], range, SheetDataTolerance) <= nu &&
         scale * DataSteps(dcurv[1], range, SheetDataTolerance) <= nv);
     // The sheets cut each ray into its segments: by flatness alone a flat cell would get one
-    // segment per ray, so they keep a fraction of one per pixel of the w polygons, where the
-    // cell's data span more than SheetDataTolerance of the range (the convex hull of its control
-    // points holds them: elsewhere the data along every segment are within it of the segment's,
-    // and its opacity adds up along the ray), or in None mode (its image counts the segments).
-    const bool dataFlat = settings.Opacity != OpacityMode::None && range > 0.0 &&
-      dataHi >= dataLo && dataHi - dataLo <= SheetDataTolerance * range;
-    const double sheets = settings.AdaptiveSteps
-      ? std::max(flat[2], dataFlat ? 0.0 : SheetFraction * screenLen[2] * scale)
-      : flat[2];
-    const int nw = std::max(StepCount(sheets, maxSteps, allInFront),
-      StepCount(scale * settings.SheetsPerDataRange * dataVar / range, maxSteps, allInFront));
+    // segment per ray, so they keep a fraction of one per pixel of the w polygons (the segments
+    // sample the data along the rays), but where every segment's data are within
+    // SheetDataTolerance of the range of the linear function between its ends (those at its
+    // ends are exact), and its opacity adds up along the ray (not None, whose image counts the
+    // segments): a cell whose data span at most that (the convex hull of its control points
+    // holds them), or, in Physical opacity, data within half of it of an affine function of
+    // position (AffineSpread; linear along a straight ray), spanning no more than one sheet's
+    // share of the range (SheetsPerDataRange) so that a segment's mean keeps its budget.
+    const int perRange =
+      StepCount(scale * settings.SheetsPerDataRange * dataVar / range, maxSteps, allInFront);
+    const double fraction = SheetFraction * screenLen[2] * scale;
+    const double span = dataHi - dataLo; // NaN data: -inf, or not counted
+    bool sampled = settings.AdaptiveSteps &&
+      StepCount(fraction, maxSteps, allInFront) >
+        std::max(StepCount(flat[2], maxSteps, allInFront), perRange);
+    if (sampled && settings.Opacity != OpacityMode::None && range > 0.0 && span >= 0.0)
+      sampled = !(span <= SheetDataTolerance * range ||
+        (settings.Opacity == OpacityMode::Physical && settings.SheetsPerDataRange > 0.0 &&
+          span * settings.SheetsPerDataRange <= range &&
+          AffineSpread(ctrl) <= SheetDataTolerance * range));
+    const double sheets = sampled ? fraction : flat[2];
+    const int nw = std::max(StepCount(sheets, maxSteps, allInFront), perRange);
     const bool tiled = nu > maxSteps || nv > maxSteps;
     const float faceDepth = FaceDepthScale(settings, frame);
     // Faces of one quad each, found at once (QuadFaces) where the sheets take one step across
@@ -1707,9 +1718,11 @@ private:
   /// none 64.0 / 71.4 dB on the torus / blunt fin tricubic, 0.35 69.4 / 72.1 dB, one per pixel
   /// 76.5 / 74.4 dB with 2.5 / 1.5 times the segments, before the sheets went to data within
   /// SheetDataTolerance; 0.35 -> 0.25 with it at 1/256 above: the blunt fin's frame -7% alone).
-  /// Not in a cell whose data span SheetDataTolerance of the range at most (RenderCell): 7% / 13%
-  /// fewer segments on the blunt fin / LOx post, 2% / 3% shorter frames, the combustor's data
-  /// vary in every cell; against the reference within 0.1 dB.
+  /// Not where every segment's data are within SheetDataTolerance of linear (RenderCell): cells
+  /// whose data span at most that (7% / 13% fewer segments on the blunt fin / LOx post, 2% / 3%
+  /// shorter frames), then, in Physical opacity, data that close to affine in position
+  /// (AffineSpread: warped 32^3 grid 19% fewer segments, -8%; combustor -3% / -1.5%; blunt fin
+  /// -1%); against the reference at 512^2 within 0.1 dB (warped 32^3 65.4 -> 65.5 dB).
   static constexpr double SheetFraction = 0.25;
 
   /**
@@ -2687,6 +2700,45 @@ private:
       frame.Screen(val[0], val[1], val[2], sx, sy);
       SetScreenPosition(out, sx, sy);
     }
+  }
+
+  /**
+   * Twice the largest distance of the cell's data from an affine function of position: max -
+   * min over the 64 control points of d - g . p (world position p, data d; ctrl), g the data's
+   * gradient in world space across the cell's corners (any g bounds it: the data less an affine
+   * function of position are a Bezier function of those values, within their hull). Along a
+   * straight ray through the cell the data then differ from a linear function by at most half
+   * of it. +inf where the corners' frame is singular or not finite.
+   */
+  static double AffineSpread(const double* ctrl)
+  {
+    auto at = [ctrl](int i)
+    { return glm::dvec4(ctrl[4 * i], ctrl[4 * i + 1], ctrl[4 * i + 2], ctrl[4 * i + 3]); };
+    // The mean of the four edges along each axis (corners i + 4 j + 16 k, i, j, k in 0 and 3).
+    auto along = [&at](int a, int b, int c, int d, int stride)
+    {
+      return 0.25 *
+        ((at(a + stride) - at(a)) + (at(b + stride) - at(b)) + (at(c + stride) - at(c)) +
+          (at(d + stride) - at(d)));
+    };
+    const glm::dvec4 du = along(0, 12, 48, 60, 3), dv = along(0, 3, 48, 51, 12),
+                     dw = along(0, 3, 12, 15, 48);
+    // The data's derivatives along the axes are g . (the position's): rows of the frame.
+    const glm::dmat3 frame =
+      glm::transpose(glm::dmat3(glm::dvec3(du), glm::dvec3(dv), glm::dvec3(dw)));
+    const double det = glm::determinant(frame);
+    if (!(std::fabs(det) > 0.0) || !std::isfinite(det))
+      return std::numeric_limits<double>::infinity();
+    const glm::dvec3 g = glm::inverse(frame) * glm::dvec3(du.w, dv.w, dw.w);
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (int i = 0; i < 64; ++i)
+    {
+      const double* p = ctrl + 4 * i;
+      const double r = p[3] - (g.x * p[0] + g.y * p[1] + g.z * p[2]);
+      lo = std::min(lo, r);
+      hi = std::max(hi, r);
+    }
+    return hi >= lo ? hi - lo : std::numeric_limits<double>::infinity();
   }
 
   /// What Segment multiplies a segment's length by: 1 / the unit distance (Physical) or 1 / the

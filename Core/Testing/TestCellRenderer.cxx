@@ -13,9 +13,9 @@
 // - opaque depth in the middle of the slab cuts the path there;
 // - a single cell in PerLayer mode composites to alpha_voxel, with the thickness N to
 //   1 - (1 - a)^(1/N); None composites its segments at the raw opacity;
-// - a cell whose data lie within SheetDataTolerance of the range has one segment per ray where
-//   SheetFraction would give it several, and those several where not, and in None mode (whose
-//   image counts them) either way;
+// - a cell whose data lie within SheetDataTolerance of the range, or in Physical opacity of an
+//   affine function of position, has one segment per ray where SheetFraction would give it
+//   several, and those several where not, and in None mode (whose image counts them) either way;
 // - a cell whose face bulges towards the viewer with a flat projection and homogeneous data
 //   (parallel view) composites to the closed form of its path length (the faces' depth term);
 // - a face shared by two cells is computed once (the second takes the first's fragments), with
@@ -365,57 +365,69 @@ void TestSingleCell()
       1.0 - std::pow(1.0 - Alpha, 4));
   }
 }
-// A leaning cell in a parallel top view (its w rows 16 pixels long on screen, the sheets' step
-// counts by flatness 0, no data term). With data spanning 1/512 of the range along w (within
-// SheetDataTolerance) every ray is one segment in Physical mode (a segment composited per
-// covered pixel); spanning 1/128 it has SheetFraction's sheets (4 here). None mode, whose image
-// depends on the segments (a ray's opacity 1 - (1 - a)^n tells them), keeps the sheets either
-// way: every ray through the top and bottom faces has 2 segments at least.
+// A leaning cell in a parallel top view (its w rows 16 pixels long on screen: 4 sheets by
+// SheetFraction, none by flatness) with data along u (i): where every segment's data are within
+// SheetDataTolerance of linear, every ray is one segment (a segment composited per covered
+// pixel): data spanning 1/512 of the range in any opacity but None, and in Physical data affine
+// in position spanning 1/64 (within SheetsPerDataRange's 1/32). The sheets stay with data not
+// affine in position (i k), spanning more than 1/32, in PerLayer (affine data) and in None,
+// whose image depends on the segments (a ray's opacity 1 - (1 - a)^n tells them: every ray
+// through the top and bottom faces has 2 segments at least).
 void TestFlatDataSheets()
 {
+  using Mode = bv::OpacityMode;
+  struct Case
+  {
+    double Linear, Twist; // data 0.5 + Linear i + Twist i k
+    Mode Opacity;
+    bool One;
+  };
+  const Case cases[] = { { 1.0 / 512, 0.0, Mode::Physical, true },
+    { 1.0 / 512, 0.0, Mode::PerLayer, true }, { 1.0 / 512, 0.0, Mode::None, false },
+    { 1.0 / 64, 0.0, Mode::Physical, true }, { 1.0 / 64, 0.0, Mode::PerLayer, false },
+    { 0.0, 1.0 / 64, Mode::Physical, false }, { 1.0 / 16, 0.0, Mode::Physical, false } };
   const int dims[3] = { 2, 2, 2 };
-  for (const double spread : { 1.0 / 512, 1.0 / 128 })
-    for (const bv::OpacityMode mode : { bv::OpacityMode::Physical, bv::OpacityMode::None })
+  for (const Case& c : cases)
+  {
+    auto node = [&c](int i, int j, int k, int ch)
     {
-      auto node = [spread](int i, int j, int k, int ch)
+      const double v[4] = { 0.2 + 0.5 * i + 0.3 * k, 0.25 + 0.5 * j, 0.6 * k,
+        0.5 + c.Linear * i + c.Twist * i * k };
+      return v[ch];
+    };
+    auto ok = [](int, int, int) { return true; };
+    std::vector<double> ctrl(64 * 4), scratch;
+    bv::GridCellControlPoints(dims, 0, 0, 0, 4, 1.0, nullptr, node, ok, ctrl.data(), scratch);
+    bv::Frame frame;
+    SetupTopCamera(frame, 64, true);
+    bv::RenderStatistics stats;
+    bv::RenderSettings settings;
+    settings.Opacity = c.Opacity;
+    settings.UnitDistance = UnitDistance;
+    bv::CellRenderer renderer;
+    renderer.RenderCell(ctrl.data(), Constant(Alpha), settings, frame, frame.Bounds(), stats);
+    int covered = 0, inner = 0, layered = 0;
+    for (int y = 0; y < 64; ++y)
+      for (int x = 0; x < 64; ++x)
       {
-        const double v[4] = { 0.2 + 0.5 * i + 0.3 * k, 0.25 + 0.5 * j, 0.6 * k, 0.5 + spread * k };
-        return v[ch];
-      };
-      auto ok = [](int, int, int) { return true; };
-      std::vector<double> ctrl(64 * 4), scratch;
-      bv::GridCellControlPoints(dims, 0, 0, 0, 4, 1.0, nullptr, node, ok, ctrl.data(), scratch);
-      bv::Frame frame;
-      SetupTopCamera(frame, 64, true);
-      bv::RenderStatistics stats;
-      bv::RenderSettings settings;
-      settings.Opacity = mode;
-      settings.UnitDistance = UnitDistance;
-      settings.SheetsPerDataRange = 0.0;
-      bv::CellRenderer renderer;
-      renderer.RenderCell(ctrl.data(), Constant(Alpha), settings, frame, frame.Bounds(), stats);
-      const bool none = mode == bv::OpacityMode::None, one = spread < 1.0 / 256 && !none;
-      int covered = 0, inner = 0, layered = 0;
-      for (int y = 0; y < 64; ++y)
-        for (int x = 0; x < 64; ++x)
-        {
-          const float a = frame.Color[y * 64 + x].A;
-          covered += a > 0.f;
-          const glm::dvec2 r = RayAt(true, 64, x, y, 0.0);
-          if (r.x < 0.53 || r.x > 0.67 || r.y < 0.3 || r.y > 0.7)
-            continue; // not through the top face (x in [0.5, 1]) and the bottom (x in [0.2, 0.7])
-          ++inner;
-          layered += a > 1.0 - (1.0 - Alpha) * (1.0 - Alpha) - 1e-4;
-        }
-      BV_CHECK(
-        covered > 500 && (one ? stats.Composited == covered : stats.Composited > 2 * covered),
-        "%s, data spanning %.4f of the range: %lld segments over %d pixels, expected %s",
-        none ? "None" : "Physical", spread, stats.Composited, covered,
-        one ? "one each" : "more than two each");
-      BV_CHECK(!none || (inner > 50 && layered == inner),
-        "None, data spanning %.4f of the range: %d of %d pixels of two segments or more", spread,
-        layered, inner);
-    }
+        const float a = frame.Color[y * 64 + x].A;
+        covered += a > 0.f;
+        const glm::dvec2 r = RayAt(true, 64, x, y, 0.0);
+        if (r.x < 0.53 || r.x > 0.67 || r.y < 0.3 || r.y > 0.7)
+          continue; // not through the top face (x in [0.5, 1]) and the bottom (x in [0.2, 0.7])
+        ++inner;
+        layered += a > 1.0 - (1.0 - Alpha) * (1.0 - Alpha) - 1e-4;
+      }
+    const char* mode = c.Opacity == Mode::Physical ? "Physical"
+      : c.Opacity == Mode::PerLayer                ? "PerLayer"
+                                                   : "None";
+    BV_CHECK(
+      covered > 500 && (c.One ? stats.Composited == covered : stats.Composited > 2 * covered),
+      "%s, data 0.5 + %.4f i + %.4f i k: %lld segments over %d pixels, expected %s", mode, c.Linear,
+      c.Twist, stats.Composited, covered, c.One ? "one each" : "more than two each");
+    BV_CHECK(c.Opacity != Mode::None || (inner > 50 && layered == inner),
+      "None: %d of %d pixels of two segments or more", layered, inner);
+  }
 }
 // One cell whose top face bulges towards the viewer in a parallel view, with homogeneous data:
 // the face's projection is flat (its control points on a uniform lattice in x, y), its data
