@@ -138,6 +138,25 @@ public:
         level[i] = std::max(below[i], below[i + (1 << (l - 1))]);
     }
     this->MaxAll = this->MaxExtinction(lo, hi);
+    // The second differences of r, g, b and the extinction relative to the largest at each
+    // entry, summed from the start (Nonlinearity).
+    this->Bends.assign(static_cast<size_t>(n) + 1, 0.0);
+    for (int i = 0; i < n; ++i)
+    {
+      double bend = 0.0;
+      if (i > 0 && i + 1 < n)
+      {
+        const float* t = &this->Table[static_cast<size_t>(i) * 10];
+        for (int k = 0; k < 5; ++k)
+        {
+          if (k == 3)
+            continue; // the opacity: its extinction below
+          const double d = (static_cast<double>(t[k - 10]) + t[k + 10]) - 2.0 * t[k];
+          bend = std::max(bend, std::fabs(k == 4 ? d / std::max(this->MaxAll, 1e-30) : d));
+        }
+      }
+      this->Bends[i + 1] = this->Bends[i] + bend;
+    }
     // Each entry's differences to the next, for the lookup's interpolation (the same float
     // subtraction it would make; the last entry's stay 0, never read).
     for (int i = 0; i + 1 < n; ++i)
@@ -194,6 +213,30 @@ public:
     const float* level = &this->Extinction[static_cast<size_t>(l) * n];
     return std::max(level[i0], level[i1 + 1 - (1 << l)]);
   }
+  /**
+   * How far r, g, b and the extinction relative to the table's largest depart from linear over
+   * [lo, hi] at most, as the lookup interpolates them: half the span in entries times the sum
+   * of their largest second differences at the entries within it (the slope of a piecewise
+   * linear function varies by that sum, and it departs from its chord by at most half its
+   * length times that). A segment's data running linearly within [lo, hi] then composites its
+   * midpoint's colour and extinction within this of the mean over its data. The whole
+   * table's for NaN or reversed bounds; 0 for an empty table.
+   */
+  double Nonlinearity(double lo, double hi) const
+  {
+    const int n = this->Entries;
+    if (n < 3)
+      return 0.0;
+    int i0 = 0, i1 = n - 1;
+    if (!(lo <= hi) || !this->EntrySpan(lo, hi, i0, i1))
+    {
+      i0 = 0;
+      i1 = n - 1;
+    }
+    // The entries i0 + 1 .. i1 - 1 within the span bend it.
+    const double bends = i1 - i0 >= 2 ? this->Bends[i1] - this->Bends[i0 + 1] : 0.0;
+    return 0.5 * (i1 - i0) * std::max(bends, 0.0);
+  }
   double GetRangeMax() const { return this->Hi; }
   int GetSize() const { return this->Entries; }
   bool Empty() const { return this->Entries < 2; }
@@ -235,6 +278,7 @@ private:
   std::vector<float> Table; // per entry r, g, b, a, ln(1 - a), then their differences to the next
   std::vector<int> Visible; // entries [0, i) of opacity > 0, for Transparent
   std::vector<float> Extinction; // -ln(1 - a) maxima over 2^l entries, level by level
+  std::vector<double> Bends;     // second differences summed over entries [0, i) (Nonlinearity)
   double Lo = 0.0, Hi = 1.0, Scale = 1.0, MaxAll = 0.0;
   uint64_t Serial = 0;
   float LoF = 0.f, ScaleF = 1.f;
@@ -989,24 +1033,28 @@ public:
         scale * DataSteps(dcurv[1], range, SheetDataTolerance) <= nv);
     // The sheets cut each ray into its segments: by flatness alone a flat cell would get one
     // segment per ray, so they keep a fraction of one per pixel of the w polygons (the segments
-    // sample the data along the rays), but where every segment's data are within
-    // SheetDataTolerance of the range of the linear function between its ends (those at its
-    // ends are exact), and its opacity adds up along the ray (not None, whose image counts the
-    // segments): a cell whose data span at most that (the convex hull of its control points
-    // holds them), or, in Physical opacity, data within half of it of an affine function of
-    // position (AffineSpread; linear along a straight ray), spanning no more than one sheet's
-    // share of the range (SheetsPerDataRange) so that a segment's mean keeps its budget.
+    // sample the data along the rays). Not in Physical opacity where a segment's midpoint
+    // lookup is within SheetDataTolerance of its mean: every segment's data within that of the
+    // range of the linear function between its ends (those at its ends are exact), and the
+    // transfer function within that of linear over the cell's data (Nonlinearity: r, g, b and
+    // the extinction relative to the largest). The data so: a cell whose data span at most
+    // that (the convex hull of its control points holds them), or data within half of it of an
+    // affine function of position (AffineSpread; linear along a straight ray) spanning no more
+    // than one sheet's share of the range (SheetsPerDataRange). Physical only: a segment's
+    // opacity there follows its length, which adds up along the ray, where PerLayer's follows
+    // its w, which goes up and down again along a ray through a curved sheet (the sheets sample
+    // it) and None's counts the segments.
     const int perRange =
       StepCount(scale * settings.SheetsPerDataRange * dataVar / range, maxSteps, allInFront);
     const double fraction = SheetFraction * screenLen[2] * scale;
-    const double span = dataHi - dataLo; // NaN data: -inf, or not counted
+    const double span = dataHi - dataLo;
     bool sampled = settings.AdaptiveSteps &&
       StepCount(fraction, maxSteps, allInFront) >
         std::max(StepCount(flat[2], maxSteps, allInFront), perRange);
-    if (sampled && settings.Opacity != OpacityMode::None && range > 0.0 && span >= 0.0)
+    if (sampled && settings.Opacity == OpacityMode::Physical && range > 0.0 && span >= 0.0 &&
+      tf.Nonlinearity(dataLo, dataHi) <= SheetDataTolerance)
       sampled = !(span <= SheetDataTolerance * range ||
-        (settings.Opacity == OpacityMode::Physical && settings.SheetsPerDataRange > 0.0 &&
-          span * settings.SheetsPerDataRange <= range &&
+        (settings.SheetsPerDataRange > 0.0 && span * settings.SheetsPerDataRange <= range &&
           AffineSpread(ctrl) <= SheetDataTolerance * range));
     const double sheets = sampled ? fraction : flat[2];
     const int nw = std::max(StepCount(sheets, maxSteps, allInFront), perRange);
@@ -1718,11 +1766,12 @@ private:
   /// none 64.0 / 71.4 dB on the torus / blunt fin tricubic, 0.35 69.4 / 72.1 dB, one per pixel
   /// 76.5 / 74.4 dB with 2.5 / 1.5 times the segments, before the sheets went to data within
   /// SheetDataTolerance; 0.35 -> 0.25 with it at 1/256 above: the blunt fin's frame -7% alone).
-  /// Not where every segment's data are within SheetDataTolerance of linear (RenderCell): cells
-  /// whose data span at most that (7% / 13% fewer segments on the blunt fin / LOx post, 2% / 3%
-  /// shorter frames), then, in Physical opacity, data that close to affine in position
-  /// (AffineSpread: warped 32^3 grid 19% fewer segments, -8%; combustor -3% / -1.5%; blunt fin
-  /// -1%); against the reference at 512^2 within 0.1 dB (warped 32^3 65.4 -> 65.5 dB).
+  /// Not in Physical opacity where every segment's data are within SheetDataTolerance of linear
+  /// and the table within it of linear over the cell's data (RenderCell): cells whose data span
+  /// at most that (7% / 13% fewer segments on the blunt fin / LOx post, 2% / 3% shorter
+  /// frames), or data that close to affine in position (AffineSpread: warped 32^3 grid 17% fewer
+  /// segments, -8%; combustor -3% / -1.5%; blunt fin -1%); against the reference at 512^2
+  /// within 0.1 dB (warped 32^3 65.4 -> 65.5 dB).
   static constexpr double SheetFraction = 0.25;
 
   /**
@@ -2708,7 +2757,7 @@ private:
    * gradient in world space across the cell's corners (any g bounds it: the data less an affine
    * function of position are a Bezier function of those values, within their hull). Along a
    * straight ray through the cell the data then differ from a linear function by at most half
-   * of it. +inf where the corners' frame is singular or not finite.
+   * of it. +inf where the corners' frame is singular or a residual not finite.
    */
   static double AffineSpread(const double* ctrl)
   {
@@ -2735,6 +2784,8 @@ private:
     {
       const double* p = ctrl + 4 * i;
       const double r = p[3] - (g.x * p[0] + g.y * p[1] + g.z * p[2]);
+      if (!std::isfinite(r))
+        return std::numeric_limits<double>::infinity(); // g near overflow
       lo = std::min(lo, r);
       hi = std::max(hi, r);
     }

@@ -30,6 +30,8 @@
 //   (near the data range's ends, at large offsets, and with NaN or infinite bounds);
 // - the largest extinction over a data interval bounds every lookup in it and is the largest of
 //   the entries spanning it, for tables of any size;
+// - how far the table departs from linear over a data interval (Nonlinearity) bounds every
+//   lookup's distance from the chord there, 0 on a linear table, within 2x across a kink;
 // - a cell whose faces the renderer finds all one quad at once (QuadFaces) gives the image of
 //   the faces' own step analysis bit for bit, in every opacity mode, with the faces' depth term
 //   binding or not, shared by id or by net or not at all;
@@ -59,6 +61,14 @@ const int N = bvtest::SlabN;
 double Node(int i, int j, int k, int ch)
 {
   return ch < 3 ? bvtest::SlabNode(i, j, k, ch) : 0.5;
+}
+
+// The shared slab with a scalar that varies from node to node, neither flat nor affine in any
+// cell: under a constant table the image is the homogeneous slab's, and the sheets keep their
+// fraction per pixel (SheetFraction), which the zoomed slab's bound on the work needs.
+double VaryingNode(int i, int j, int k, int ch)
+{
+  return ch < 3 ? bvtest::SlabNode(i, j, k, ch) : 0.5 + 0.4 * std::sin(1.3 * i + 0.7 * j * k);
 }
 
 // The shared slab with its x as the scalar (a colour ramp across it).
@@ -178,7 +188,7 @@ long long RenderSlab(bv::OpacityMode mode, bv::Frame& frame, bv::RenderStatistic
   settings.MaxSteps = maxSteps;
   settings.AdaptiveSteps = adaptive;
   bv::CellRenderer renderer;
-  RenderSlabCells(renderer, Node, Constant(alpha), settings, frame, stats);
+  RenderSlabCells(renderer, VaryingNode, Constant(alpha), settings, frame, stats);
   return renderer.EmptyFaces;
 }
 
@@ -366,13 +376,14 @@ void TestSingleCell()
   }
 }
 // A leaning cell in a parallel top view (its w rows 16 pixels long on screen: 4 sheets by
-// SheetFraction, none by flatness) with data along u (i): where every segment's data are within
-// SheetDataTolerance of linear, every ray is one segment (a segment composited per covered
-// pixel): data spanning 1/512 of the range in any opacity but None, and in Physical data affine
-// in position spanning 1/64 (within SheetsPerDataRange's 1/32). The sheets stay with data not
-// affine in position (i k), spanning more than 1/32, in PerLayer (affine data) and in None,
-// whose image depends on the segments (a ray's opacity 1 - (1 - a)^n tells them: every ray
-// through the top and bottom faces has 2 segments at least).
+// SheetFraction, none by flatness) with data along u (i): in Physical opacity, where every
+// segment's data are within SheetDataTolerance of linear and the transfer function is too over
+// the cell's data, every ray is one segment (a segment composited per covered pixel): data
+// spanning 1/512 of the range, and data affine in position spanning 1/64 (within
+// SheetsPerDataRange's 1/32). The sheets stay with data not affine in position (i k), spanning
+// more than 1/32, under a narrow opacity peak within the data, in PerLayer and in None, whose
+// image depends on the segments (a ray's opacity 1 - (1 - a)^n tells them: every ray through
+// the top and bottom faces has 2 segments at least).
 void TestFlatDataSheets()
 {
   using Mode = bv::OpacityMode;
@@ -380,12 +391,22 @@ void TestFlatDataSheets()
   {
     double Linear, Twist; // data 0.5 + Linear i + Twist i k
     Mode Opacity;
+    bool Peak; // opacity 0.5 over [0.505, 0.509] only, else Alpha everywhere
     bool One;
   };
-  const Case cases[] = { { 1.0 / 512, 0.0, Mode::Physical, true },
-    { 1.0 / 512, 0.0, Mode::PerLayer, true }, { 1.0 / 512, 0.0, Mode::None, false },
-    { 1.0 / 64, 0.0, Mode::Physical, true }, { 1.0 / 64, 0.0, Mode::PerLayer, false },
-    { 0.0, 1.0 / 64, Mode::Physical, false }, { 1.0 / 16, 0.0, Mode::Physical, false } };
+  const Case cases[] = { { 1.0 / 512, 0.0, Mode::Physical, false, true },
+    { 1.0 / 512, 0.0, Mode::PerLayer, false, false }, { 1.0 / 512, 0.0, Mode::None, false, false },
+    { 1.0 / 64, 0.0, Mode::Physical, false, true }, { 1.0 / 64, 0.0, Mode::Physical, true, false },
+    { 1.0 / 64, 0.0, Mode::PerLayer, false, false },
+    { 0.0, 1.0 / 64, Mode::Physical, false, false },
+    { 1.0 / 16, 0.0, Mode::Physical, false, false } };
+  bv::TransferFunctionTable peak;
+  peak.Build(1025, 0.0, 1.0,
+    [](double s, float c[4])
+    {
+      c[0] = c[1] = c[2] = 1.f;
+      c[3] = std::fabs(s - 0.507) <= 0.002 ? 0.5f : 0.f;
+    });
   const int dims[3] = { 2, 2, 2 };
   for (const Case& c : cases)
   {
@@ -406,6 +427,14 @@ void TestFlatDataSheets()
     settings.UnitDistance = UnitDistance;
     bv::CellRenderer renderer;
     renderer.RenderCell(ctrl.data(), Constant(Alpha), settings, frame, frame.Bounds(), stats);
+    if (c.Peak)
+    {
+      // The same cell's segments under the peak; its pixels from the constant table's image.
+      bv::Frame other;
+      SetupTopCamera(other, 64, true);
+      stats = bv::RenderStatistics();
+      renderer.RenderCell(ctrl.data(), peak, settings, other, other.Bounds(), stats);
+    }
     int covered = 0, inner = 0, layered = 0;
     for (int y = 0; y < 64; ++y)
       for (int x = 0; x < 64; ++x)
@@ -423,8 +452,9 @@ void TestFlatDataSheets()
                                                    : "None";
     BV_CHECK(
       covered > 500 && (c.One ? stats.Composited == covered : stats.Composited > 2 * covered),
-      "%s, data 0.5 + %.4f i + %.4f i k: %lld segments over %d pixels, expected %s", mode, c.Linear,
-      c.Twist, stats.Composited, covered, c.One ? "one each" : "more than two each");
+      "%s%s, data 0.5 + %.4f i + %.4f i k: %lld segments over %d pixels, expected %s", mode,
+      c.Peak ? " under a peak" : "", c.Linear, c.Twist, stats.Composited, covered,
+      c.One ? "one each" : "more than two each");
     BV_CHECK(c.Opacity != Mode::None || (inner > 50 && layered == inner),
       "None: %d of %d pixels of two segments or more", layered, inner);
   }
@@ -963,6 +993,68 @@ void TestTransparent()
 // least the largest entry inside it, for tables of every size (the query's levels of maxima),
 // also far from the origin (float's rounding there spans entries); the whole table's for NaN
 // or reversed bounds, 0 for an empty table.
+// Nonlinearity bounds how far the looked-up r, g, b and extinction (relative to the table's
+// largest) depart from their chord between any two values of an interval, for tables with
+// kinks, a narrow opacity peak and smooth curves; it is 0 up to rounding on a linear table, at
+// most twice the true departure across a single kink, and large over a narrow peak.
+void TestNonlinearity()
+{
+  const int n = 257; // entries at multiples of 1/256: the kink at 0.5 is one
+  auto build = [n](auto&& rgba)
+  {
+    bv::TransferFunctionTable tf;
+    tf.Build(n, 0.0, 1.0, rgba);
+    return tf;
+  };
+  const bv::TransferFunctionTable linear = build([](double s, float c[4])
+    { c[0] = float(s), c[1] = float(1.0 - s), c[2] = 0.25f, c[3] = 0.3f; });
+  const bv::TransferFunctionTable kink = build([](double s, float c[4])
+    { c[0] = float(2.0 * std::fabs(s - 0.5)), c[1] = c[2] = 0.5f, c[3] = 0.3f; });
+  const bv::TransferFunctionTable peak = build([](double s, float c[4])
+    { c[0] = c[1] = c[2] = 1.f, c[3] = std::fabs(s - 0.52) < 0.004 ? 0.5f : 0.f; });
+  const bv::TransferFunctionTable smooth = build(
+    [](double s, float c[4])
+    {
+      c[0] = float(0.5 + 0.5 * std::sin(9.0 * s)), c[1] = float(s * s), c[2] = 0.2f;
+      c[3] = float(0.05 + 0.9 * s * s * s);
+    });
+  const double a0 = linear.Nonlinearity(0.0, 1.0);
+  BV_CHECK(a0 < 1e-5, "linear table: nonlinearity %g", a0);
+  const double k0 = kink.Nonlinearity(0.4, 0.6), k1 = kink.Nonlinearity(0.1, 0.3);
+  BV_CHECK(k0 >= 0.2 && k0 <= 0.45 && k1 < 1e-5,
+    "kink: %g over [0.4, 0.6] (departs 0.2), %g beside", k0, k1);
+  const double p0 = peak.Nonlinearity(0.5, 0.53);
+  BV_CHECK(p0 > 1.0, "narrow peak: nonlinearity %g", p0);
+  int checked = 0, exceeded = 0;
+  for (const bv::TransferFunctionTable* tf : { &linear, &kink, &peak, &smooth })
+    for (int q = 0; q < 400; ++q)
+    {
+      const double a = ((q * 7919) % 1000) / 1000.0,
+                   b = std::min(a + ((q * 104729) % 300) / 1000.0, 1.0);
+      const double bound = tf->Nonlinearity(a, b);
+      float ca[5], cb[5];
+      tf->Lookup(a, ca);
+      tf->Lookup(b, cb);
+      for (int j = 1; j < 40; ++j)
+      {
+        const double f = j / 40.0;
+        float c[5];
+        tf->Lookup(a + f * (b - a), c);
+        for (int k = 0; k < 5; ++k)
+        {
+          if (k == 3)
+            continue;
+          const double scale = k == 4 ? 1.0 / std::max(tf->GetMaxExtinction(), 1e-30) : 1.0;
+          const double chord = (1.0 - f) * ca[k] + f * cb[k];
+          ++checked;
+          exceeded += std::fabs(c[k] - chord) * scale > bound + 1e-6;
+        }
+      }
+    }
+  BV_CHECK(checked > 50000 && exceeded == 0, "nonlinearity: %d of %d lookups beyond the bound",
+    exceeded, checked);
+}
+
 void TestMaxExtinction()
 {
   for (const double offset : { 0.0, 1e6 })
@@ -1242,6 +1334,7 @@ int main()
   TestQuadFaces();
   TestTransparent();
   TestMaxExtinction();
+  TestNonlinearity();
   TestBoxBounds();
   TestSharedFacesStore(0);
   TestSharedFacesStore(1);
