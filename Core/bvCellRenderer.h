@@ -201,12 +201,8 @@ public:
     const int n = this->Entries;
     if (n < 2)
       return 0.0;
-    int i0 = 0, i1 = n - 1;
-    if (!(lo <= hi) || !this->EntrySpan(lo, hi, i0, i1))
-    {
-      i0 = 0;
-      i1 = n - 1;
-    }
+    int i0, i1;
+    this->SpanOrAll(lo, hi, i0, i1);
     int l = 0;
     while ((2 << l) <= i1 - i0 + 1)
       ++l;
@@ -224,15 +220,10 @@ public:
    */
   double Nonlinearity(double lo, double hi) const
   {
-    const int n = this->Entries;
-    if (n < 3)
+    if (this->Entries < 3)
       return 0.0;
-    int i0 = 0, i1 = n - 1;
-    if (!(lo <= hi) || !this->EntrySpan(lo, hi, i0, i1))
-    {
-      i0 = 0;
-      i1 = n - 1;
-    }
+    int i0, i1;
+    this->SpanOrAll(lo, hi, i0, i1);
     // The entries i0 + 1 .. i1 - 1 within the span bend it.
     const double bends = i1 - i0 >= 2 ? this->Bends[i1] - this->Bends[i0 + 1] : 0.0;
     return 0.5 * (i1 - i0) * std::max(bends, 0.0);
@@ -259,6 +250,15 @@ private:
     i0 = std::max(static_cast<int>(x0) - 1, 0);
     i1 = std::min(static_cast<int>(x1) + 2, this->Entries - 1);
     return true;
+  }
+  /// EntrySpan, or the whole table for NaN, reversed or empty bounds.
+  void SpanOrAll(double lo, double hi, int& i0, int& i1) const
+  {
+    if (!(lo <= hi) || !this->EntrySpan(lo, hi, i0, i1))
+    {
+      i0 = 0;
+      i1 = this->Entries - 1;
+    }
   }
   /// The table at x, in entries from its start (computed in T).
   template <typename T>
