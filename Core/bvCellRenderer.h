@@ -1048,16 +1048,15 @@ public:
       StepCount(scale * settings.SheetsPerDataRange * dataVar / range, maxSteps, allInFront);
     const double fraction = SheetFraction * screenLen[2] * scale;
     const double span = dataHi - dataLo;
-    bool sampled = settings.AdaptiveSteps &&
-      StepCount(fraction, maxSteps, allInFront) >
-        std::max(StepCount(flat[2], maxSteps, allInFront), perRange);
+    const int byFlatness = StepCount(flat[2], maxSteps, allInFront),
+              byFraction = StepCount(fraction, maxSteps, allInFront);
+    bool sampled = settings.AdaptiveSteps && byFraction > std::max(byFlatness, perRange);
     if (sampled && settings.Opacity == OpacityMode::Physical && range > 0.0 && span >= 0.0 &&
       tf.Nonlinearity(dataLo, dataHi) <= SheetDataTolerance)
       sampled = !(span <= SheetDataTolerance * range ||
         (settings.SheetsPerDataRange > 0.0 && span * settings.SheetsPerDataRange <= range &&
           AffineSpread(ctrl) <= SheetDataTolerance * range));
-    const double sheets = sampled ? fraction : flat[2];
-    const int nw = std::max(StepCount(sheets, maxSteps, allInFront), perRange);
+    const int nw = std::max(sampled ? byFraction : byFlatness, perRange);
     const bool tiled = nu > maxSteps || nv > maxSteps;
     const float faceDepth = FaceDepthScale(settings, frame);
     // Faces of one quad each, found at once (QuadFaces) where the sheets take one step across
