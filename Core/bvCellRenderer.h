@@ -1065,7 +1065,7 @@ public:
     bool quadData = false; // and their data linear (QuadFaces)
     const bool quadFaces = this->FindQuadFaces && settings.AdaptiveSteps && allInFront && nu == 1 &&
       nv == 1 && !std::isnan(chords) &&
-      QuadFaces(oc, rows, tf, range, faceDepth, scale, w1 / w0, quadData);
+      QuadFaces(oc, rows, tf, range, faceDepth, scale, w1 / w0, dataLo, dataHi, quadData);
     this->QuadCells += quadFaces ? 1 : 0;
     // Faces not found one quad read the chords of their rows.
     if (!quadFaces)
@@ -1907,18 +1907,19 @@ private:
    * taken here over all six faces, bounds theirs: the largest second differences of the faces'
    * rows in screen pixels (ControlRows) and view depth (DepthDifference, symmetric),
    * the largest twist terms of the faces' nets (TwistTerms, the same bits in a face's canonical
-   * net), the clip w ratio of all 64 points (wRatio) and the extinction of all their data. Each
-   * value is the face's own arithmetic (values that are not numbers dropped alike by the
-   * maxima), so the faces skip their analysis with the same result; a face between two cells is
-   * the same quad from either. On the warped 64^3 grid at 512^2, 97% of the cells. False says
-   * nothing (the faces then take their own counts): a test of part of the maxima may end it.
-   * Where true, linearData tells whether the data of every face are within FaceDataTolerance
-   * at one step (the maxima of its rows' and twists' data terms over the six faces, which bound
-   * each face's own: RenderFace then interpolates them between the corners without its own
-   * test).
+   * net), the clip w ratio of all 64 points (wRatio) and the extinction of all their data (dataLo,
+   * dataHi: the range of the 64 points' data). Each value is the face's own arithmetic (values that
+   * are not numbers dropped alike by the maxima), so the faces skip their analysis with the same
+   * result; a face between two cells is the same quad from either. On the warped 64^3 grid at
+   * 512^2, 97% of the cells. False says nothing (the faces then take their own counts): a test of
+   * part of the maxima may end it. Where true, linearData tells whether the data of every face are
+   * within FaceDataTolerance at one step (the maxima of its rows' and twists' data terms over the
+   * six faces, which bound each face's own: RenderFace then interpolates them between the corners
+   * without its own test).
    */
   static bool QuadFaces(const double* oc, const ControlRows& rows, const TransferFunctionTable& tf,
-    double range, float depth, double scale, double wRatio, bool& linearData)
+    double range, float depth, double scale, double wRatio, double dataLo, double dataHi,
+    bool& linearData)
   {
     linearData = false;
     if (!(range >= 0.0))
@@ -1930,15 +1931,7 @@ private:
     auto extinction = [&]()
     {
       if (ext < 0.0)
-      {
-        double s0 = std::numeric_limits<double>::infinity(), s1 = -s0;
-        for (int i = 0; i < 64; ++i)
-        {
-          s0 = std::min(s0, oc[NC * i + 4]);
-          s1 = std::max(s1, oc[NC * i + 4]);
-        }
-        ext = DataExtinction(tf, s0, s1, range);
-      }
+        ext = DataExtinction(tf, dataLo, dataHi, range);
       return ext;
     };
     auto flat = [&]()
