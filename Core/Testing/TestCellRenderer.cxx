@@ -1209,7 +1209,8 @@ void TestQuadFaces()
 // within the faces': 7e-4 interpolated at the centre), in the 8 orientations of the cell's
 // (a, b) net, with the cell's faces found one quad at once (QuadFaces) and by their own
 // analysis, with its control points evenly spaced (each face one quad) and unevenly along x (a
-// lattice of many steps stitched to its edges, ZipEdge, untiled and tiled): every pixel within 1e-5
+// lattice of many steps, untiled and tiled; its edges take the same steps, so it is the lattice
+// alone, not stitched to them by ZipEdge): every pixel within 1e-5
 // of the closed form, plus the data's change over 0.06 pixel where the lattice is uneven (the
 // chords' tolerance, 0.05 pixel). In None mode, and in PerLayer, where the top and bottom faces' w
 // (taken at the fragments from the face's corners) gives the layer opacity exactly.
@@ -1231,7 +1232,7 @@ void TestFaceData()
         0.5 } },
   };
   // The x of the lattice's columns: even, uneven (a lattice of a dozen steps) and very uneven
-  // (more than a tile's, TileSteps: the strips then evaluate the inner vertices themselves).
+  // (more than a tile's, TileSteps: tiled).
   const double spacings[3][4] = { { 0.0, 1.0 / 3, 2.0 / 3, 1.0 }, { 0.0, 0.1, 0.5, 1.0 },
     { 0.0, 0.6, 0.4, 1.0 } };
   const char* spacingNames[3] = { "even", "uneven", "very uneven" };
