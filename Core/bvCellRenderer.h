@@ -344,6 +344,8 @@ struct Frame
   /// (RenderCell's faceIds) are only given back within the frame that computed them.
   uint64_t Serial = 0;
 
+  /// Computes the transforms and the rays' factors and clears the image: no colour, no opaque
+  /// depth, no segment yet.
   void Setup(int width, int height, const glm::dmat4& worldToView, const glm::dmat4& viewToClip)
   {
     static std::atomic<uint64_t> serials{ 0 };
@@ -367,6 +369,13 @@ struct Frame
     this->Color.assign(n, Pixel{});
     this->OpaqueDepth.assign(n, std::numeric_limits<float>::infinity());
     this->FrontDepth.assign(n, std::numeric_limits<float>::infinity());
+    // The rays' factors depend on the image's size and the projection alone: a frame of the
+    // same ones (a camera turning between fixed clipping planes) keeps them, the same bits (a
+    // serial 3.4 ms at 512^2, 2% of a blunt fin frame on two threads).
+    if (this->RayFactor.size() == n && this->RaysWidth == this->Width &&
+      this->RaysViewToClip == viewToClip)
+      return;
+    this->RaysWidth = -1; // until computed
     this->RayFactor.assign(n, 1.f);
     this->MaxRayFactor = 1.0;
     for (int y = 0; y < this->Height; ++y)
@@ -379,6 +388,8 @@ struct Frame
         this->RayFactor[static_cast<size_t>(y) * this->Width + x] = static_cast<float>(f);
         this->MaxRayFactor = std::max(this->MaxRayFactor, static_cast<double>(f));
       }
+    this->RaysWidth = this->Width;
+    this->RaysViewToClip = viewToClip;
   }
   /// Screen position in pixels (sx, sy) of a clip-space point (xc, yc, wc) with wc > 0: one
   /// division for both (two were 1% of a combustor frame).
@@ -395,6 +406,10 @@ struct Frame
     return std::sqrt(static_cast<double>(this->Width) * this->Width +
       static_cast<double>(this->Height) * this->Height);
   }
+
+private:
+  int RaysWidth = -1;               // the width RayFactor was computed for (-1: none)
+  glm::dmat4 RaysViewToClip{ 0.0 }; // and the projection
 };
 
 /// A fragment of a face kept for the neighbour that shares the face (SharedFaces).

@@ -22,6 +22,8 @@
 //   the image the same bit for bit, also when the store of kept faces overflows, and not given
 //   back under another transfer function, another frame or context (the store keeps a key's
 //   common part once, and forgets its faces beyond the contexts it holds);
+// - a frame set up again keeps its rays' factors only for the same size and projection: its
+//   factors and cleared image are a fresh frame's bit for bit after any sequence of set-ups;
 // - the screen box of a cell's world box holds that of its control points, no nearer;
 // - deferred mode (visibility cycles) gives the direct image bit for bit on cells already in
 //   order, also when its fragment store overflows and composites in batches;
@@ -750,6 +752,53 @@ void TestDeferred()
     s0.Composited);
 }
 
+// A frame set up again keeps its rays' factors only for the same image size and projection:
+// after any sequence of set-ups, each frame's factors, largest factor and clearing are those
+// of a fresh frame of the same set-up, bit for bit (its image, opaque and front depths
+// cleared too).
+void TestFrameReuse()
+{
+  const glm::dmat4 v1 = glm::lookAt(glm::dvec3(2, 1, 3), glm::dvec3(0), glm::dvec3(0, 0, 1));
+  const glm::dmat4 v2 = glm::rotate(v1, 0.1, glm::dvec3(0, 0, 1));
+  const glm::dmat4 p1 = glm::perspective(glm::radians(40.0), 1.0, 0.5, 10.0);
+  const glm::dmat4 p2 = glm::perspective(glm::radians(25.0), 1.3, 0.5, 10.0);
+  const glm::dmat4 p3 = glm::perspective(glm::radians(40.0), 1.0, 0.6, 10.0); // near only
+  const glm::dmat4 o = glm::ortho(-1.0, 1.0, -1.0, 1.0, 0.5, 10.0);
+  struct Step
+  {
+    int W, H;
+    const glm::dmat4* V;
+    const glm::dmat4* P;
+  };
+  const Step steps[] = { { 16, 12, &v1, &p1 }, { 16, 12, &v2, &p1 }, { 16, 12, &v2, &p2 },
+    { 12, 16, &v2, &p2 }, { 16, 12, &v1, &p3 }, { 16, 12, &v1, &o }, { 16, 12, &v1, &p1 },
+    { 8, 24, &v1, &p1 } };
+  bv::Frame reused;
+  int n = 0;
+  for (const Step& st : steps)
+  {
+    reused.Setup(st.W, st.H, *st.V, *st.P);
+    bv::Frame fresh;
+    fresh.Setup(st.W, st.H, *st.V, *st.P);
+    bool same = reused.RayFactor.size() == fresh.RayFactor.size() &&
+      reused.MaxRayFactor == fresh.MaxRayFactor && reused.Width == fresh.Width &&
+      reused.Height == fresh.Height && reused.Color.size() == fresh.Color.size();
+    for (size_t i = 0; same && i < fresh.RayFactor.size(); ++i)
+      same = reused.RayFactor[i] == fresh.RayFactor[i] &&
+        reused.OpaqueDepth[i] == fresh.OpaqueDepth[i] &&
+        reused.FrontDepth[i] == fresh.FrontDepth[i] && reused.Color[i].A == 0.f;
+    BV_CHECK(same, "set-up %d (%d x %d): the reused frame differs from a fresh one", n, st.W, st.H);
+    // Dirty the image for the next set-up to clear.
+    for (size_t i = 0; i < reused.Color.size(); ++i)
+    {
+      reused.Color[i].A = 0.5f;
+      reused.OpaqueDepth[i] = reused.FrontDepth[i] = 1.f;
+    }
+    ++n;
+  }
+  BV_CHECK(steps[1].P == steps[0].P && reused.MaxRayFactor > 1.0, "the test's views");
+}
+
 // The screen box of a cell's world box (BoxBounds, what the mapper keeps across frames)
 // holds the box of its control points (CellBounds) and its depth is no larger, for warped
 // cells under oblique perspective and parallel views, also reaching behind the near plane.
@@ -1330,6 +1379,7 @@ void TestFaceData()
 
 int main()
 {
+  TestFrameReuse();
   TestFlatDataSheets();
   TestFaceData();
   TestQuadFaces();
