@@ -1564,8 +1564,10 @@ private:
   static bool Transform(const double* ctrl, const Frame& frame, const PixelRect& clip, double* cp,
     PixelRect& box, double& minDepth, bool& allInFront)
   {
-    allInFront = true;
-    minDepth = std::numeric_limits<double>::infinity();
+    // The running results in locals, not through the references (which the compiler must
+    // assume the stores into cp may change: it stored them at every point).
+    bool inFront = true;
+    double nearest = std::numeric_limits<double>::infinity();
     const Projector proj(frame);
     const double nearDepth = frame.NearDepth;
     double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
@@ -1573,19 +1575,21 @@ private:
     // clip x sums its coordinates times finite coefficients (0 x inf is NaN too). Only where
     // it is not are the points tested one by one (a product overflowing, a NaN camera).
     double notFinite = 0.0;
+    // First the map alone (fewer values live at once: its coefficients stay in registers),
+    // then the screen positions and bounds from the stored points.
     for (int i = 0; i < 64; ++i)
     {
       const double* p = ctrl + 4 * i;
-      double c[4];
-      proj.Apply(p[0], p[1], p[2], c);
-      notFinite += c[0] * 0.0 + p[3] * 0.0;
       double* o = cp + NC * i;
-      o[0] = c[0];
-      o[1] = c[1];
-      o[2] = c[2];
-      o[3] = c[3];
+      proj.Apply(p[0], p[1], p[2], o);
       o[4] = p[3];
       o[5] = 0.0; // set after orientation
+    }
+    for (int i = 0; i < 64; ++i)
+    {
+      double* o = cp + NC * i;
+      const double c[4] = { o[0], o[1], o[2], o[3] };
+      notFinite += c[0] * 0.0 + o[4] * 0.0;
       const bool front = c[2] > 0.0;
       double sx = 0.0, sy = 0.0;
       if (front)
@@ -1596,10 +1600,12 @@ private:
       x1 = std::max(x1, sx);
       y0 = std::min(y0, sy);
       y1 = std::max(y1, sy);
-      minDepth = std::min(minDepth, c[3]);
+      nearest = std::min(nearest, c[3]);
       if (!front || c[3] < nearDepth)
-        allInFront = false;
+        inFront = false;
     }
+    allInFront = inFront;
+    minDepth = nearest;
     // A non-finite camera matrix gives the same: the inputs decide.
     if (notFinite != 0.0)
       for (int i = 0; i < 64; ++i)
