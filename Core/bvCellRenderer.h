@@ -137,6 +137,11 @@ public:
       for (int i = 0; i + (1 << l) <= n; ++i)
         level[i] = std::max(below[i], below[i + (1 << (l - 1))]);
     }
+    // The level of a span of m entries, floor(log2 m): its two reads' (a loop before, most of
+    // a query's cost, which the faces' depth term makes for every face and edge).
+    this->Levels.assign(static_cast<size_t>(n) + 1, 0);
+    for (int m = 2; m <= n; ++m)
+      this->Levels[m] = static_cast<uint8_t>(this->Levels[m / 2] + 1);
     this->MaxAll = this->MaxExtinction(lo, hi);
     // The second differences of r, g, b and the extinction relative to the largest at each
     // entry, summed from the start (Nonlinearity).
@@ -203,9 +208,7 @@ public:
       return 0.0;
     int i0, i1;
     this->SpanOrAll(lo, hi, i0, i1);
-    int l = 0;
-    while ((2 << l) <= i1 - i0 + 1)
-      ++l;
+    const int l = this->Levels[static_cast<size_t>(i1 - i0 + 1)];
     const float* level = &this->Extinction[static_cast<size_t>(l) * n];
     return std::max(level[i0], level[i1 + 1 - (1 << l)]);
   }
@@ -278,6 +281,7 @@ private:
   std::vector<float> Table; // per entry r, g, b, a, ln(1 - a), then their differences to the next
   std::vector<int> Visible; // entries [0, i) of opacity > 0, for Transparent
   std::vector<float> Extinction; // -ln(1 - a) maxima over 2^l entries, level by level
+  std::vector<uint8_t> Levels;   // floor(log2 m) for spans of m = 1 .. Entries entries
   std::vector<double> Bends;     // second differences summed over entries [0, i) (Nonlinearity)
   double Lo = 0.0, Hi = 1.0, Scale = 1.0, MaxAll = 0.0;
   uint64_t Serial = 0;
