@@ -772,7 +772,7 @@ void TestFrameReuse()
   };
   const Step steps[] = { { 16, 12, &v1, &p1 }, { 16, 12, &v2, &p1 }, { 16, 12, &v2, &p2 },
     { 12, 16, &v2, &p2 }, { 16, 12, &v1, &p3 }, { 16, 12, &v1, &o }, { 16, 12, &v1, &p1 },
-    { 8, 24, &v1, &p1 } };
+    { 8, 24, &v1, &p1 }, { 8, 16, &v1, &p1 }, { 8, 24, &v1, &p1 } }; // fewer pixels, more again
   bv::Frame reused;
   int n = 0;
   for (const Step& st : steps)
