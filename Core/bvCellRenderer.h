@@ -373,27 +373,37 @@ struct Frame
     this->Color.assign(n, Pixel{});
     this->OpaqueDepth.assign(n, std::numeric_limits<float>::infinity());
     this->FrontDepth.assign(n, std::numeric_limits<float>::infinity());
-    // The rays' factors depend on the image's size and the projection alone: a frame of the
-    // same ones (a camera turning between fixed clipping planes) keeps them, the same bits (a
-    // serial 3.4 ms at 512^2, 2% of a blunt fin frame on two threads).
+    // A pixel's ray in view space is where clip x and y are nx and ny times clip w: the line
+    // of the planes (row x - nx row w) . p = 0 and (row y - ny row w) . p = 0, along the cross
+    // product of their normals. Its factor depends on the image's size and those rows alone,
+    // not on the depth row (the clipping planes, which ParaView moves as the camera turns): a
+    // frame of the same ones keeps its factors (they were a serial 3.4 ms at 512^2 through the
+    // inverse, 2% of a blunt fin frame on two threads; the float factors are the same bits).
+    const glm::dvec3 rows[3] = { glm::dvec3(viewToClip[0][0], viewToClip[1][0], viewToClip[2][0]),
+      glm::dvec3(viewToClip[0][1], viewToClip[1][1], viewToClip[2][1]),
+      glm::dvec3(viewToClip[0][3], viewToClip[1][3], viewToClip[2][3]) };
     if (this->RayFactor.size() == n && this->RaysWidth == this->Width &&
-      this->RaysViewToClip == viewToClip)
+      this->RaysRows[0] == rows[0] && this->RaysRows[1] == rows[1] && this->RaysRows[2] == rows[2])
       return;
     this->RaysWidth = -1; // until computed
     this->RayFactor.assign(n, 1.f);
     this->MaxRayFactor = 1.0;
     for (int y = 0; y < this->Height; ++y)
+    {
+      const double ny = 2.0 * (y + 0.5) / this->Height - 1.0;
+      const glm::dvec3 b = rows[1] - ny * rows[2];
       for (int x = 0; x < this->Width; ++x)
       {
         const double nx = 2.0 * (x + 0.5) / this->Width - 1.0;
-        const double ny = 2.0 * (y + 0.5) / this->Height - 1.0;
-        const glm::dvec3 d = unproject(nx, ny, 1.0) - unproject(nx, ny, -1.0);
+        const glm::dvec3 d = glm::cross(rows[0] - nx * rows[2], b);
         const double f = std::fabs(d.z) > 0.0 ? glm::length(d) / std::fabs(d.z) : 1.0;
         this->RayFactor[static_cast<size_t>(y) * this->Width + x] = static_cast<float>(f);
         this->MaxRayFactor = std::max(this->MaxRayFactor, static_cast<double>(f));
       }
+    }
     this->RaysWidth = this->Width;
-    this->RaysViewToClip = viewToClip;
+    for (int r = 0; r < 3; ++r)
+      this->RaysRows[r] = rows[r];
   }
   /// Screen position in pixels (sx, sy) of a clip-space point (xc, yc, wc) with wc > 0: one
   /// division for both (two were 1% of a combustor frame).
@@ -412,8 +422,8 @@ struct Frame
   }
 
 private:
-  int RaysWidth = -1;               // the width RayFactor was computed for (-1: none)
-  glm::dmat4 RaysViewToClip{ 0.0 }; // and the projection
+  int RaysWidth = -1;       // the width RayFactor was computed for (-1: none)
+  glm::dvec3 RaysRows[3]{}; // and the projection's rows x, y and w (their x, y, z)
 };
 
 /// A fragment of a face kept for the neighbour that shares the face (SharedFaces).

@@ -22,8 +22,9 @@
 //   the image the same bit for bit, also when the store of kept faces overflows, and not given
 //   back under another transfer function, another frame or context (the store keeps a key's
 //   common part once, and forgets its faces beyond the contexts it holds);
-// - a frame set up again keeps its rays' factors only for the same size and projection: its
-//   factors and cleared image are a fresh frame's bit for bit after any sequence of set-ups;
+// - a frame set up again keeps its rays' factors only for the same size and projection (its
+//   depth row aside): its factors and cleared image are a fresh frame's bit for bit after any
+//   sequence of set-ups;
 // - the screen box of a cell's world box holds that of its control points, no nearer;
 // - deferred mode (visibility cycles) gives the direct image bit for bit on cells already in
 //   order, also when its fragment store overflows and composites in batches;
@@ -752,10 +753,10 @@ void TestDeferred()
     s0.Composited);
 }
 
-// A frame set up again keeps its rays' factors only for the same image size and projection:
-// after any sequence of set-ups, each frame's factors, largest factor and clearing are those
-// of a fresh frame of the same set-up, bit for bit (its image, opaque and front depths
-// cleared too).
+// A frame set up again keeps its rays' factors only for the same image size and projection
+// (but for its depth row: a new near plane keeps them): after any sequence of set-ups, each
+// frame's factors, largest factor and clearing are those of a fresh frame of the same set-up,
+// bit for bit (its image, opaque and front depths cleared too).
 void TestFrameReuse()
 {
   const glm::dmat4 v1 = glm::lookAt(glm::dvec3(2, 1, 3), glm::dvec3(0), glm::dvec3(0, 0, 1));
@@ -764,6 +765,12 @@ void TestFrameReuse()
   const glm::dmat4 p2 = glm::perspective(glm::radians(25.0), 1.3, 0.5, 10.0);
   const glm::dmat4 p3 = glm::perspective(glm::radians(40.0), 1.0, 0.6, 10.0); // near only
   const glm::dmat4 o = glm::ortho(-1.0, 1.0, -1.0, 1.0, 0.5, 10.0);
+  // Projections that differ from the one before in one of the rows x, y, w alone: the aspect
+  // (row x), the frustum's bottom and top (row y), and a frustum whose rows x and y are the
+  // orthographic o's (row w).
+  const glm::dmat4 ax = glm::perspective(glm::radians(40.0), 1.3, 0.5, 10.0);
+  const glm::dmat4 f1 = glm::frustum(-0.5, 0.5, -0.5, 0.5, 0.5, 10.0);
+  const glm::dmat4 fy = glm::frustum(-0.5, 0.5, -0.3, 0.6, 0.5, 10.0);
   struct Step
   {
     int W, H;
@@ -772,7 +779,9 @@ void TestFrameReuse()
   };
   const Step steps[] = { { 16, 12, &v1, &p1 }, { 16, 12, &v2, &p1 }, { 16, 12, &v2, &p2 },
     { 12, 16, &v2, &p2 }, { 16, 12, &v1, &p3 }, { 16, 12, &v1, &o }, { 16, 12, &v1, &p1 },
-    { 8, 24, &v1, &p1 }, { 8, 16, &v1, &p1 }, { 8, 24, &v1, &p1 } }; // fewer pixels, more again
+    { 8, 24, &v1, &p1 }, { 8, 16, &v1, &p1 }, { 8, 24, &v1, &p1 }, // fewer pixels, more again
+    { 8, 24, &v1, &ax }, { 8, 24, &v1, &f1 }, { 8, 24, &v1, &fy }, { 8, 24, &v1, &f1 },
+    { 8, 24, &v1, &o }, { 8, 24, &v1, &p1 } };
   bv::Frame reused;
   int n = 0;
   for (const Step& st : steps)
