@@ -376,9 +376,11 @@ struct Frame
     // A pixel's ray in view space is where clip x and y are nx and ny times clip w: the line
     // of the planes (row x - nx row w) . p = 0 and (row y - ny row w) . p = 0, along the cross
     // product of their normals. Its factor depends on the image's size and those rows alone,
-    // not on the depth row (the clipping planes, which ParaView moves as the camera turns): a
-    // frame of the same ones keeps its factors (they were a serial 3.4 ms at 512^2 through the
-    // inverse, 2% of a blunt fin frame on two threads; the float factors are the same bits).
+    // not on the depth row (the clipping planes): a frame of the same ones keeps its factors
+    // (they were a serial 3.4 ms at 512^2 through the inverse, 2% of a blunt fin frame on two
+    // threads; the float factors are the same bits). vtkCamera computes the rows x and y
+    // through the near distance, so a new clipping range changes their last bit about every
+    // other time: the factors are then computed again (1.55 ms).
     const glm::dvec3 rows[3] = { glm::dvec3(viewToClip[0][0], viewToClip[1][0], viewToClip[2][0]),
       glm::dvec3(viewToClip[0][1], viewToClip[1][1], viewToClip[2][1]),
       glm::dvec3(viewToClip[0][3], viewToClip[1][3], viewToClip[2][3]) };
