@@ -122,11 +122,14 @@ public:
       t[4] = static_cast<float>(std::log1p(-std::min(static_cast<double>(t[3]), 1.0 - 1e-7)));
       this->Visible[i + 1] = this->Visible[i] + (t[3] > 0.f ? 1 : 0);
     }
+    // The level a query of m entries reads, floor(log2 m) (a loop before, most of a query's
+    // cost, which the faces' depth term makes for every face and edge).
+    this->Levels.assign(static_cast<size_t>(n) + 1, 0);
+    for (int m = 2; m <= n; ++m)
+      this->Levels[m] = static_cast<uint8_t>(this->Levels[m / 2] + 1);
     // The largest extinction -ln(1 - a) over entries [i, i + 2^l), level l after level l - 1,
-    // for MaxExtinction's queries of any interval in two reads.
-    int levels = 1;
-    while ((2 << (levels - 1)) <= n)
-      ++levels;
+    // for MaxExtinction's queries of any interval in two reads: levels up to that of all n.
+    const int levels = this->Levels[n] + 1;
     this->Extinction.assign(static_cast<size_t>(levels) * n, 0.f);
     for (int i = 0; i < n; ++i)
       this->Extinction[i] = -this->Table[static_cast<size_t>(i) * 10 + 4];
@@ -137,11 +140,6 @@ public:
       for (int i = 0; i + (1 << l) <= n; ++i)
         level[i] = std::max(below[i], below[i + (1 << (l - 1))]);
     }
-    // The level of a span of m entries, floor(log2 m): its two reads' (a loop before, most of
-    // a query's cost, which the faces' depth term makes for every face and edge).
-    this->Levels.assign(static_cast<size_t>(n) + 1, 0);
-    for (int m = 2; m <= n; ++m)
-      this->Levels[m] = static_cast<uint8_t>(this->Levels[m / 2] + 1);
     this->MaxAll = this->MaxExtinction(lo, hi);
     // The second differences of r, g, b and the extinction relative to the largest at each
     // entry, summed from the start (Nonlinearity).
