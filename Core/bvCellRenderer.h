@@ -1578,10 +1578,8 @@ private:
   static bool Transform(const double* ctrl, const Frame& frame, const PixelRect& clip, double* cp,
     PixelRect& box, double& minDepth, bool& allInFront)
   {
-    // The running results in locals, not through the references (which the compiler must
-    // assume the stores into cp may change: it stored them at every point).
-    bool inFront = true;
-    double nearest = std::numeric_limits<double>::infinity();
+    allInFront = true;
+    minDepth = std::numeric_limits<double>::infinity();
     const Projector proj(frame);
     const double nearDepth = frame.NearDepth;
     double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
@@ -1614,12 +1612,10 @@ private:
       x1 = std::max(x1, sx);
       y0 = std::min(y0, sy);
       y1 = std::max(y1, sy);
-      nearest = std::min(nearest, c[3]);
+      minDepth = std::min(minDepth, c[3]);
       if (!front || c[3] < nearDepth)
-        inFront = false;
+        allInFront = false;
     }
-    allInFront = inFront;
-    minDepth = nearest;
     // A non-finite camera matrix gives the same: the inputs decide.
     if (notFinite != 0.0)
       for (int i = 0; i < 64; ++i)
